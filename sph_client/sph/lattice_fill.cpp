@@ -1,5 +1,6 @@
 #include "sph_client/sph/lattice_fill.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -67,7 +68,14 @@ TankFill<D> fill_tank(const TankSpec<D>& spec) {
     if (inside) {
       if (depth > 0.0) out.particles.add(x, Vec<D>::Zero(), rho, mass, ParticleKind::fluid);
     } else {
-      walls.add(x, Vec<D>::Zero(), rho, mass, ParticleKind::wall);
+      // Ghost node: the mirror image through the nearest point of the tank's inner faces (the
+      // box clamped, open at the top); a corner particle mirrors through the corner.
+      Vec<D> nearest = x;
+      for (int d = 0; d < D; ++d) {
+        nearest[d] = std::max(nearest[d], spec.lower[d]);
+        if (d != kZ) nearest[d] = std::min(nearest[d], spec.upper[d]);
+      }
+      walls.add(x, Vec<D>::Zero(), rho, mass, ParticleKind::wall, 2.0 * (nearest - x));
     }
     int d = kZ;
     for (; d >= 0; --d) {
@@ -79,7 +87,8 @@ TankFill<D> fill_tank(const TankSpec<D>& spec) {
   out.fluid_count = out.particles.size();
   out.wall_count = walls.size();
   for (std::size_t k = 0; k < walls.size(); ++k) {
-    out.particles.add(walls.pos[k], walls.vel[k], walls.rho[k], walls.mass[k], walls.kind[k]);
+    out.particles.add(walls.pos[k], walls.vel[k], walls.rho[k], walls.mass[k], walls.kind[k],
+                      walls.ghost[k]);
   }
   out.wall_lower = spec.lower - Vec<D>::Constant(static_cast<double>(L) * dp);
   out.wall_upper = spec.upper + Vec<D>::Constant(static_cast<double>(L) * dp);

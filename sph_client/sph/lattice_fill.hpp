@@ -14,7 +14,8 @@
 // hydrostatic density rho = hydrostatic_density(eos, g, water_level - z) (paper eq. 8 inverted
 // at p = rho0 g (h - z)), so the equation of state starts at the hydrostatic pressure.
 // Walls: mass rho0 dp^D too and the same hydrostatic density at their own depth (rho0 above the
-// still water), as DualSPHysics initialises DBC particles.
+// still water), as DualSPHysics initialises DBC particles. Each wall particle's ghost offset
+// (Particles::ghost) points to its mirror image through the nearest point of the inner faces.
 //
 // How many layers: a fluid particle interacts within 2h, so ceil(2h/dp) layers give it a full
 // kernel support against the wall (wall_layers_for below); DualSPHysics cases use about that.

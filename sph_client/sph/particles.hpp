@@ -26,16 +26,23 @@ struct Particles {
   std::vector<double> p;    ///< pressure [Pa], from rho by the equation of state
   std::vector<double> mass; ///< mass [kg]
   std::vector<ParticleKind> kind;
+  /// Boundary particles: the vector from the particle to its ghost node, its mirror image across
+  /// the wall surface into the fluid (twice the distance to the surface along its normal, like
+  /// DualSPHysics' boundnor); the wall pressure correction (paper section 3.2) extrapolates the
+  /// fluid's density from there. Zero for fluid particles and for walls without a correction [m].
+  std::vector<Vec<D>> ghost;
 
   std::size_t size() const { return pos.size(); }
 
-  void add(const Vec<D>& x, const Vec<D>& v, double density, double m, ParticleKind k) {
+  void add(const Vec<D>& x, const Vec<D>& v, double density, double m, ParticleKind k,
+           const Vec<D>& ghost_offset = Vec<D>::Zero()) {
     pos.push_back(x);
     vel.push_back(v);
     rho.push_back(density);
     p.push_back(0.0);
     mass.push_back(m);
     kind.push_back(k);
+    ghost.push_back(ghost_offset);
   }
 
   /// Calls f(field) for every per-particle vector: what reordering and resizing go through.
@@ -47,6 +54,7 @@ struct Particles {
     f(p);
     f(mass);
     f(kind);
+    f(ghost);
   }
 };
 
