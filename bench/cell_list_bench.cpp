@@ -2,7 +2,8 @@
 // 20,000 particles (200 x 100) at dp = 0.01 m, searched at radius 2h with cells of 2h, for
 // h/dp = 2 (the paper, h = 0.02 m) and h/dp = 1.414 (DualSPHysics' coefh = 1, h = 0.01414 m).
 // The argument is 1000 h/dp. The pair callback does what a force loop does with a pair: it adds
-// into two per-particle arrays of the caller.
+// into two per-particle arrays of the caller. One thread: build() would otherwise compute the
+// particles' cells on all OpenMP threads.
 
 #include <algorithm>
 #include <cstdint>
@@ -10,6 +11,9 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "sph_client/sph/cell_list.hpp"
 
@@ -17,6 +21,13 @@ namespace {
 
 using wavebroker::sph::CellList;
 using wavebroker::sph::Vec;
+
+#ifdef _OPENMP
+const bool kOneThread = [] {
+  omp_set_num_threads(1);
+  return true;
+}();
+#endif
 
 constexpr double kDp = 0.01;  // particle spacing [m]
 constexpr int kNx = 200, kNz = 100;

@@ -1,18 +1,40 @@
-// sph_client: the SPH side of a coupled run. Until the SPH solver lands this runs the protocol
-// stand-in (stand_in.hpp), which measures nothing physical.
+// sph_client: the SPH side of a coupled run.
+//   sph_client --case FILE.json --out DIR   runs a case file stand-alone (no broker): the SPH
+//                                           solver, gauges, diagnostics, VTK (case/case_run.hpp)
+//   sph_client [--host ... --steps ...]     runs the protocol stand-in against a broker
+//                                           (stand_in.hpp); it measures nothing physical, until
+//                                           the open boundaries couple the solver to the broker.
+
+#include <csignal>
 
 #include <CLI/CLI.hpp>
 
 #include "common/log.hpp"
+#include "sph_client/case/case_run.hpp"
 #include "sph_client/stand_in.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace wavebroker;
   CLI::App app{
       "sph_client: SPH side of a wavebroker coupling.\n"
-      "This version runs a protocol stand-in: it connects to the broker, sends a flume scene,\n"
-      "runs N coupling steps and says bye. It MEASURES NOTHING PHYSICAL: its gauge values echo\n"
-      "the broker's targets. The SPH solver replaces it in a later version."};
+      "With --case FILE.json --out DIR it runs that SPH case stand-alone (no broker).\n"
+      "Without --case it runs a protocol stand-in: it connects to the broker, sends a flume scene,\n"
+      "runs N coupling steps and says bye. The stand-in MEASURES NOTHING PHYSICAL: its gauge\n"
+      "values echo the broker's targets (the coupled SPH run is a later version)."};
+  std::string case_path, out_dir;
+  double t_end_override = 0.0, dp_override = 0.0;
+  app.add_option("--case", case_path, "SPH case file (JSON) to run stand-alone")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output folder of the stand-alone run (created)");
+  app.add_option("--t-end", t_end_override, "override the case's time.t_end [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--case-dp", dp_override, "override the case's dp [m] (h keeps its h/dp, or its value when given in m)")
+      ->check(CLI::PositiveNumber);
   client::StandInOptions opt;
   double depth = 0.4, dp = 0.01, length = 2.4, dt = 0.01;
   std::string source_text, log_level = "info";
@@ -36,6 +58,31 @@ int main(int argc, char** argv) {
 
   try {
     spdlog::set_level(parse_log_level(log_level));
+    if (!case_path.empty()) {
+      if (out_dir.empty()) throw InputError("--case needs --out DIR");
+      nlohmann::json j = sph::load_case_json(case_path);
+      if (dp_override > 0.0 && j.is_object()) j["dp"] = dp_override;
+      if (t_end_override > 0.0 && j.is_object() && j.contains("time") && j["time"].is_object()) {
+        j["time"]["t_end"] = t_end_override;
+      }
+      sph::CaseSpec spec;
+      try {
+        spec = sph::read_case(j, "case");
+      } catch (const InputError& e) {
+        throw InputError(case_path + ": " + e.what());
+      }
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      sph::RunSummary s;
+      try {
+        s = sph::run_case(std::move(spec), out_dir, &g_stop);
+      } catch (const InputError& e) {
+        throw InputError(case_path + ": " + e.what());
+      }
+      if (s.stopped_early) return g_stop.load() ? 130 : 2;  // signal, or stop_on_lost
+      return 0;
+    }
+    if (!out_dir.empty()) throw InputError("--out is for --case runs");
     if (dp >= depth) throw InputError("--dp must be smaller than --depth");
     if (!source_text.empty()) {
       opt.source = nlohmann::json::parse(source_text, nullptr, false);

@@ -91,19 +91,25 @@ void CellList<D>::build(const std::vector<Vec<D>>& x) {
   cell_.resize(n);
   xs_.resize(n);
   outside_ = 0;
-  // Counting sort: start_[c] counts cell c, the inclusive prefix sum turns it into the end of c,
-  // and the scatter, run backwards, decrements each end down to the begin of its cell (keeping
-  // increasing particle order within a cell).
-  std::fill(start_.begin(), start_.end(), Index{0});
-  for (std::size_t i = 0; i < n; ++i) {
+  // The cell of every particle is independent of the others: OpenMP threads share that part
+  // when there are enough particles to pay for it (the result does not depend on the threads).
+  std::size_t outside_count = 0;
+  const auto ns = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(+ : outside_count) if (n >= 16384)
+  for (std::ptrdiff_t i = 0; i < ns; ++i) {
     bool outside = false;
     const std::array<Index, D> c = coords_of(x[i], outside);
     std::size_t lin = 0;
     for (int d = 0; d < D; ++d) lin += c[d] * stride_[d];
     cell_[i] = static_cast<Index>(lin);
-    ++start_[lin];
-    outside_ += outside ? 1 : 0;
+    outside_count += outside ? 1 : 0;
   }
+  outside_ = outside_count;
+  // Counting sort: start_[c] counts cell c, the inclusive prefix sum turns it into the end of c,
+  // and the scatter, run backwards, decrements each end down to the begin of its cell (keeping
+  // increasing particle order within a cell).
+  std::fill(start_.begin(), start_.end(), Index{0});
+  for (std::size_t i = 0; i < n; ++i) ++start_[cell_[i]];
   for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
   for (std::size_t i = n; i-- > 0;) {
     const Index a = --start_[cell_[i]];

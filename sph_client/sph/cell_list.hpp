@@ -11,6 +11,9 @@
 //   cells.build(x);                               // every step (or whenever particles moved)
 //   cells.for_each_pair(2 * h, [&](i, j, rij, r) { ... });        // force loop, each pair once
 //   cells.for_each_neighbour(i, 2 * h, [&](j, rij, r) { ... });   // per-particle, thread-safe
+//   // or, for a parallel pair loop over slots (compute_rates): for each colour, concurrently
+//   // over cells.colour_blocks(colour, ...), for each cell c of a block and slot a in c,
+//   // the slots b of cells.forward_stencil(c), positions in cells.sorted_positions()
 //   // optionally, now and then, for memory locality:
 //   apply_order(cells.order(), field, scratch);   // for every particle field, x included
 //   cells.adopt_sorted_order();                   // particle k is now the k-th in cell order
@@ -28,9 +31,12 @@
 // reports how many there were at the last build, so the solver can decide to remove them.
 //
 // Buffers are kept between builds: a rebuild with no more particles than before allocates nothing.
-// The for_each_* functions are const and touch no shared mutable state; for_each_neighbour may be
-// called from several OpenMP threads at once (as long as nobody builds meanwhile).
+// build() computes the particles' cells on the OpenMP threads when there are many (the result
+// does not depend on the thread count). The for_each_* functions are const and touch no shared
+// mutable state; for_each_neighbour may be called from several OpenMP threads at once (as long
+// as nobody builds meanwhile).
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -97,6 +103,48 @@ class CellList {
   /// Upper bound on the number of cells (2^28: 1 GiB of offsets).
   static constexpr std::size_t max_cells() { return std::size_t{1} << 28; }
 
+  /// Positions at the last build in slot order [m]: sorted_positions()[k] is the position of
+  /// particle order()[k]. A pair loop over slots streams through it.
+  const std::vector<Vec<D>>& sorted_positions() const { return xs_; }
+
+  // ---- Building blocks of a parallel pair loop (compute_rates) -------------------------------
+  //
+  // Forward half stencil of a cell: the pairs {a, b} of the whole list are, once each, a slot a
+  // of cell c with a slot b in [a + 1, own_end) (the rest of c and the next cell along the last
+  // coordinate, contiguous in slot order) or in one of the `count` ranges (the forward rows of
+  // the stencil, each 3 cells contiguous along the last coordinate; rows outside the grid are
+  // left out). for_each_pair visits exactly these candidates.
+  static constexpr int kForwardRows = D == 2 ? 1 : 4;
+  struct ForwardStencil {
+    Index own_end = 0;
+    int count = 0;
+    std::array<std::pair<Index, Index>, kForwardRows> ranges{};
+  };
+  ForwardStencil forward_stencil(std::size_t cell) const;
+
+  // Blocks for a race-free parallel pair loop. Block (s, J) holds the cells whose first
+  // coordinate is s and whose second is in [J B, (J + 1) B), B = rows_per_block >= 2 (in 3-D all
+  // of the last coordinate): a contiguous range of cell indices, so of slots too. The forward
+  // stencils of its cells reach only cells with first coordinate s or s + 1 and second
+  // coordinate in [J B - 1, (J + 1) B], so two blocks of the same colour (s mod 2) + 2 (J mod 2)
+  // never touch the same particle: the blocks of one colour may run concurrently, the 4 colours
+  // one after another.
+  static constexpr int kColours = 4;
+  struct Block {
+    std::size_t first_cell = 0, end_cell = 0;  ///< cells [first_cell, end_cell)
+    Index first_slot = 0, end_slot = 0;        ///< their slots [first_slot, end_slot)
+  };
+  /// Replaces out with the non-empty blocks of one colour, in increasing cell order.
+  void colour_blocks(int colour, Index rows_per_block, std::vector<Block>& out) const;
+
+  /// Bytes held per particle (order, slot, cell, sorted positions; capacities) and for the
+  /// per-cell offsets.
+  std::size_t particle_bytes() const {
+    return (order_.capacity() + slot_.capacity() + cell_.capacity()) * sizeof(Index) +
+           xs_.capacity() * sizeof(Vec<D>);
+  }
+  std::size_t cell_bytes() const { return start_.capacity() * sizeof(Index); }
+
  private:
   static constexpr int kRows = D == 2 ? 3 : 9;  // 3^(D-1) rows of the stencil, see rows_
   static constexpr int kLast = D - 1;
@@ -130,6 +178,16 @@ class CellList {
   std::vector<Index> cell_;    // particle -> cell
   std::vector<Vec<D>> xs_;     // positions in slot order [m]
   std::size_t outside_ = 0;
+
+ public:
+  /// Neighbours of an arbitrary point (ghost nodes, gauges): calls f(j, rpj, r) for every
+  /// particle j with |rpj|^2 < radius^2, rpj = point - x_j [m], r = |rpj| [m]; signature
+  /// f(Index j, const Vec<D>& rpj, double r). No particle is excluded (a particle at the point
+  /// itself is visited with r = 0). The point need not lie in the box: it is clamped into the
+  /// edge cells like a particle, which keeps the search exact. radius <= cell_size(). Const and
+  /// thread-safe like for_each_neighbour.
+  template <class F>
+  void for_each_near(const Vec<D>& point, double radius, F&& f) const;
 };
 
 /// Permutes a particle field into cell order: field[k] <- field[order[k]]. scratch is a buffer
@@ -224,6 +282,60 @@ void CellList<D>::for_each_pair(double radius, F&& f) const {
     for (int d = kLast - 1; d >= 0; --d) {
       if (++c[d] < n_[d]) break;
       c[d] = 0;
+    }
+  }
+}
+
+template <int D>
+template <class F>
+void CellList<D>::for_each_near(const Vec<D>& point, double radius, F&& f) const {
+  assert(radius <= cell_size_);
+  const double r2max = radius * radius;
+  bool outside = false;
+  const std::array<Index, D> c = coords_of(point, outside);
+  for (int r = 0; r < kRows; ++r) {
+    std::size_t row;
+    if (!row_start(c, r, row)) continue;
+    const auto [b0, b1] = row_range(row, c[kLast]);
+    for (Index b = b0; b < b1; ++b) {
+      const Vec<D> rpj = point - xs_[b];
+      const double r2 = rpj.squaredNorm();
+      if (r2 < r2max) f(order_[b], rpj, std::sqrt(r2));
+    }
+  }
+}
+
+template <int D>
+typename CellList<D>::ForwardStencil CellList<D>::forward_stencil(std::size_t cell) const {
+  assert(cell < cell_count());
+  constexpr int kMid = kRows / 2;
+  static_assert(kRows - kMid - 1 == kForwardRows);
+  const std::array<Index, D> c = coords_of_cell(cell);
+  ForwardStencil fs;
+  fs.own_end = start_[cell + (c[kLast] + 1 < n_[kLast] ? 2 : 1)];
+  for (int r = kMid + 1; r < kRows; ++r) {
+    std::size_t row;
+    if (row_start(c, r, row)) fs.ranges[fs.count++] = row_range(row, c[kLast]);
+  }
+  return fs;
+}
+
+template <int D>
+void CellList<D>::colour_blocks(int colour, Index rows_per_block, std::vector<Block>& out) const {
+  assert(colour >= 0 && colour < kColours && rows_per_block >= 2);
+  out.clear();
+  const std::size_t row_cells = D == 3 ? n_[kLast] : 1;  // cells per value of the 2nd coordinate
+  for (std::size_t s = static_cast<std::size_t>(colour / 2); s < n_[0]; s += 2) {
+    const std::size_t slab = s * n_[1];
+    for (std::size_t r0 = static_cast<std::size_t>(colour % 2) * rows_per_block; r0 < n_[1];
+         r0 += 2 * rows_per_block) {
+      const std::size_t r1 = std::min<std::size_t>(r0 + rows_per_block, n_[1]);
+      Block b;
+      b.first_cell = (slab + r0) * row_cells;
+      b.end_cell = (slab + r1) * row_cells;
+      b.first_slot = start_[b.first_cell];
+      b.end_slot = start_[b.end_cell];
+      if (b.first_slot != b.end_slot) out.push_back(b);
     }
   }
 }

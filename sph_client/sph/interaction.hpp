@@ -23,10 +23,26 @@
 //
 // The equations are the small structs below; the one loop over particles (with its
 // `#pragma omp parallel for`) is in compute_rates / update_pressure (STYLE.md habit 2).
+//
+// Two evaluations of the same sums. particle_rates is the gather form: one particle a over all
+// its neighbours, written with the structs below term by term; it is the reference. compute_rates
+// is the symmetric form, the one the solver runs: every pair {a, b} is evaluated once (distance,
+// kernel gradient, v_ab . r_ab, viscosity) and its terms are added to both a and b with the
+// signs the equations give (nabla_b W_ba = -nabla_a W_ab, r_ba = -r_ab, psi_ba from rho_a - rho_b
+// and rho^H(-r_ab)), on cell-sorted copies of the fields (InteractionWorkspace). The sums are
+// the same; only the order of the additions differs, so the two agree to round-off (tests:
+// 1e-12 relative to the largest rate) and compute_rates is not bit-identical to particle_rates.
+// Across OpenMP thread counts compute_rates IS bit-identical: the pairs are grouped into blocks of
+// cells (CellList::colour_blocks) whose order of addition into every particle is fixed by
+// the grid, not by which thread runs which block.
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "sph_client/sph/cell_list.hpp"
 #include "sph_client/sph/particles.hpp"
@@ -159,6 +175,69 @@ struct DeltaSph {
   }
 };
 
+/// Fourtakas' rho_ba^H (DeltaSph::hydrostatic_difference) without std::pow, for both orders of a
+/// pair at once, by the binomial series of (1 + x)^a with a = 1/gamma:
+///
+///   rho_ba^H = rho0 ((1 + x)^a - 1) = rho0 sum_{k=1..K} C(a, k) x^k + R_K,   x = -rho0 g.r_ab / B
+///   rho_ab^H (the pair seen from b, r_ba = -r_ab) = the same series at -x: odd part flipped.
+///
+/// Error bound, for 0 < a < 1 (gamma > 1): |C(a, k)| <= a/k, so |R_K| <= rho0 a |x|^(K+1) /
+/// ((K+1)(1 - |x|)), and |rho_ba^H| >= rho0 a |x| / (1 + |x|); relative truncation error <=
+/// |x|^K (1 + |x|) / ((K + 1)(1 - |x|)). The series is used with K = 8 for |x| <= 2^-8 and K = 16
+/// for |x| <= 2^-4: both bounds are below 1e-20, so what is left is the rounding of x itself and
+/// of a few multiply-adds (tests: 1e-15 relative against a long-double reference, measured
+/// 5.4e-16). |x| <= rho0 |g| 2h / B (r_ab < 2h): 2.5e-4 for the dam break (c0 = 20 sqrt(g H),
+/// h = 0.014 m, H = 2 m). For larger x or gamma <= 1 it is std::pow, as DeltaSph writes it
+/// (order() == 0).
+///
+/// The series is more accurate than the std::pow form itself: that one rounds 1 + x to a double
+/// (relative error 1.1e-16 / |x| in x) and then subtracts 1 from the power, so the two differ by
+/// up to about rho0 2^-52 absolute (2e-13 kg/m^3), about the rounding of rho_b - rho_a itself.
+struct HydrostaticSeries {
+  static constexpr int kMaxOrder = 16;
+  double rho0 = 0.0;
+  double x_per_g_dot_r = 0.0;  ///< -rho0 / B [s^2/m^2]
+  int K = 0;                   ///< terms: 8, 16, or 0 for the std::pow fallback
+  double c[kMaxOrder + 1] = {};  ///< C(a, k), k = 0..K (c[0] unused)
+  TaitEos eos;                 ///< for the fallback
+
+  /// For the equation of state and the largest |g . r_ab| a pair can have [m^2/s^2].
+  HydrostaticSeries(const TaitEos& e, double max_abs_g_dot_r);
+
+  int order() const { return K; }
+
+  /// From y = g . r_ab [m^2/s^2]: h_ab = the rho^H that psi_ab subtracts (DeltaSph's rho_ba^H at
+  /// g . r_ab) and h_ba = the one psi_ba subtracts (at g . r_ba = -y) [kg/m^3].
+  template <int KK>
+  void both(double y, double& h_ab, double& h_ba) const {
+    const double x = x_per_g_dot_r * y;
+    const double x2 = x * x;
+    double odd = c[KK - 1], even = c[KK];  // KK even: odd terms 1, 3, .., KK-1; even 2, .., KK
+    for (int k = KK - 3; k >= 1; k -= 2) odd = odd * x2 + c[k];
+    for (int k = KK - 2; k >= 2; k -= 2) even = even * x2 + c[k];
+    odd *= x;
+    even *= x2;
+    h_ab = rho0 * (even + odd);
+    h_ba = rho0 * (even - odd);
+  }
+  void both_pow(double y, double& h_ab, double& h_ba) const {
+    h_ab = DeltaSph::hydrostatic_difference(eos, y);
+    h_ba = DeltaSph::hydrostatic_difference(eos, -y);
+  }
+  /// rho_ba^H alone (tests), by whichever evaluation order() selects.
+  double operator()(double y) const {
+    double h_ab, h_ba;
+    if (K == 8) {
+      both<8>(y, h_ab, h_ba);
+    } else if (K == 16) {
+      both<16>(y, h_ab, h_ba);
+    } else {
+      both_pow(y, h_ab, h_ba);
+    }
+    return h_ab;
+  }
+};
+
 /// Everything the interaction needs besides the particles, fixed at set-up from the case file.
 template <int D>
 struct InteractionParams {
@@ -179,9 +258,62 @@ struct InteractionParams {
   Vec<D> gravity = Vec<D>::Zero();  ///< g [m/s^2], e.g. (0, -9.81)
 };
 
-/// p_a = eos.pressure(rho_a) for every particle, eq. (8), boundary particles included.
+/// x^n for a whole exponent n in [1, 16] by binary powering (at most 7 multiplications), what
+/// update_pressure uses for (rho/rho0)^gamma when gamma is a whole number (7 for water) instead
+/// of std::pow. Each multiplication rounds once (relative 2^-53) and the relative errors add up
+/// with the exponent's weight: |x^n computed / x^n - 1| <= n 2^-52 (tests: against std::pow
+/// over the densities a run can have). In p = B (x^gamma - 1) that is an absolute error of at
+/// most gamma 2^-52 B x^gamma, 2e-9 Pa for B = 1.1e6 Pa: far below the rounding of rho itself
+/// (2^-53 relative in rho moves p by gamma 2^-53 B, the same size).
+struct WholePower {
+  /// n if gamma is a whole number in [1, 16], else 0 (then std::pow is used).
+  static int exponent_of(double gamma) {
+    return gamma >= 1.0 && gamma <= 16.0 && gamma == std::floor(gamma) ? static_cast<int>(gamma)
+                                                                       : 0;
+  }
+  static double of(double x, int n) {
+    assert(n >= 1 && n <= 16);
+    double result = 1.0, base = x;
+    for (;;) {
+      if (n & 1) result *= base;
+      n >>= 1;
+      if (n == 0) return result;
+      base *= base;
+    }
+  }
+};
+
+/// p_a = eos.pressure(rho_a) for every particle, eq. (8), boundary particles included; for a
+/// whole-number gamma with (rho/rho0)^gamma by WholePower, which can differ from std::pow in the
+/// last bits (see there).
 template <int D>
 void update_pressure(Particles<D>& P, const TaitEos& eos);
+
+/// Scratch of compute_rates, kept between calls so that an evaluation allocates nothing once
+/// the particle count stops growing: the fields of the particles in the cell list's slot order
+/// and the per-slot sums. Per particle: 2 Vec<D>, 6 doubles and 2 bytes (82 bytes in 2-D, 98 in
+/// 3-D); 8 more with pair_mean sound speeds; plus the block lists (per block of cells).
+template <int D>
+class InteractionWorkspace {
+ public:
+  /// Bytes held (capacities).
+  std::size_t memory_bytes() const;
+
+  // Slot order, filled by compute_rates (k: slot, i = cells.order()[k]).
+  std::vector<Vec<D>> vel;       ///< v_i [m/s]
+  std::vector<double> rho;       ///< rho_i [kg/m^3]
+  std::vector<double> p_rho2;    ///< p_i / rho_i^2 [m^5/(kg s^2)]
+  std::vector<double> mass;      ///< m_i [kg]
+  std::vector<double> volume;    ///< V_i = m_i / rho_i [m^D]
+  std::vector<double> c;         ///< c(rho_i) [m/s], only for ViscositySoundSpeed::pair_mean
+  std::vector<std::uint8_t> fluid;   ///< 1 for ParticleKind::fluid
+  std::vector<Vec<D>> acc;       ///< sum of the pair terms of eq. (5) [m/s^2]
+  std::vector<double> drho;      ///< sum of eq. (7) [kg/(m^3 s)]
+  std::vector<double> ddt;       ///< sum of eq. (9) [kg/(m^3 s)]
+  std::vector<std::uint8_t> near_boundary;  ///< fluid particle with a boundary neighbour
+  /// The non-empty blocks of cells of each colour (CellList::colour_blocks).
+  std::array<std::vector<typename CellList<D>::Block>, CellList<D>::kColours> blocks;
+};
 
 /// Rates of every particle (out is resized to P.size()):
 ///   out.acc[a]   fluid: eq. (5) with (6) and g; boundary particles: 0            [m/s^2]
@@ -189,11 +321,20 @@ void update_pressure(Particles<D>& P, const TaitEos& eos);
 ///   out.max_visc max over interacting pairs of |v_ab . r_ab| / (r_ab^2 + eta^2)   [1/s]
 ///                (DualSPHysics: dt_cv = h / (c + h max_visc)).
 /// P.p must be current (update_pressure); cells must have been built from P.pos with a cell
-/// size >= 2h. Gather form: each a sums over its own neighbours only and writes only its own
-/// entries, so results do not depend on the number of OpenMP threads, bit for bit.
+/// size >= 2h. Symmetric form (see the top of this file): each pair is evaluated once and
+/// added to both particles; the result equals particle_rates for every a up to round-off, and
+/// does not depend on the number of OpenMP threads, bit for bit. The Fourtakas term uses
+/// HydrostaticSeries. The overload without a workspace uses thread_workspace<D>().
+template <int D>
+void compute_rates(const Particles<D>& P, const CellList<D>& cells,
+                   const InteractionParams<D>& prm, Rates<D>& out, InteractionWorkspace<D>& ws);
 template <int D>
 void compute_rates(const Particles<D>& P, const CellList<D>& cells,
                    const InteractionParams<D>& prm, Rates<D>& out);
+
+/// The workspace of the calling thread that compute_rates without a workspace argument uses.
+template <int D>
+InteractionWorkspace<D>& thread_workspace();
 
 /// Rates of one particle a: the per-particle physics compute_rates runs for every a.
 template <int D>
@@ -212,6 +353,16 @@ extern template void compute_rates<2>(const Particles<2>&, const CellList<2>&,
                                       const InteractionParams<2>&, Rates<2>&);
 extern template void compute_rates<3>(const Particles<3>&, const CellList<3>&,
                                       const InteractionParams<3>&, Rates<3>&);
+extern template void compute_rates<2>(const Particles<2>&, const CellList<2>&,
+                                      const InteractionParams<2>&, Rates<2>&,
+                                      InteractionWorkspace<2>&);
+extern template void compute_rates<3>(const Particles<3>&, const CellList<3>&,
+                                      const InteractionParams<3>&, Rates<3>&,
+                                      InteractionWorkspace<3>&);
+extern template InteractionWorkspace<2>& thread_workspace<2>();
+extern template InteractionWorkspace<3>& thread_workspace<3>();
+extern template class InteractionWorkspace<2>;
+extern template class InteractionWorkspace<3>;
 extern template ParticleRates<2> particle_rates<2>(const Particles<2>&, const CellList<2>&,
                                                    const InteractionParams<2>&, std::size_t);
 extern template ParticleRates<3> particle_rates<3>(const Particles<3>&, const CellList<3>&,

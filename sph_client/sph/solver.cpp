@@ -78,9 +78,12 @@ void Solver<D>::evaluate_rates(const Particles<D>& state, Rates<D>& out) {
     scratch_ = state;
     target = &scratch_;
   }
-  update_pressure(*target, config_.interaction.eos);
   cells_.build(target->pos);
+  const WallCorrectionParams& wc = config_.wall_correction;
+  if (wc.enabled) wall_stats_ = correct_wall_densities(*target, cells_, config_.interaction, wc);
+  update_pressure(*target, config_.interaction.eos);
   compute_rates(*target, cells_, config_.interaction, out);
+  if (wc.enabled) zero_corrected_density_rates(*target, out.drho);
 }
 
 template <int D>

@@ -3,9 +3,12 @@
 // eqs. 5-9) with dynamic boundary particles, assembled from the core pieces:
 //
 //   per rate evaluation (twice per Symplectic step, once per Verlet step), on the stage's state:
-//     p_a = p(rho_a)                         update_pressure, eq. (8)
 //     cells.build(x)                         CellList<D>, cell size 2h, over the domain box
-//     acc, drho, max_visc                    compute_rates, eqs. (5)-(7), (9)
+//     wall densities from the fluid          optional (wall_correction.enabled): paper
+//                                            section 3.2, correct_wall_densities
+//     p_a = p(rho_a)                         update_pressure, eq. (8)
+//     acc, drho, max_visc                    compute_rates, eqs. (5)-(7), (9); with the wall
+//                                            correction the corrected walls' drho is zeroed
 //   per step:
 //     dt = CFL min(sqrt(h/|a|max), h/(c_max + h max_visc)),  c_max = max(c0, 10 |v|max)
 //                                            TimeStepCriteria (DualSPHysics' form)
@@ -44,6 +47,7 @@
 #include "sph_client/sph/particles.hpp"
 #include "sph_client/sph/time_step.hpp"
 #include "sph_client/sph/vec.hpp"
+#include "sph_client/sph/wall_correction.hpp"
 
 namespace wavebroker::sph {
 
@@ -60,6 +64,8 @@ struct SolverConfig {
   std::size_t reorder_every = 100;   ///< steps between reorderings into cell order, 0 = never
   bool clamp_wall_density = true;    ///< rho_wall >= rho0 after every step (DualSPHysics)
   double max_density_deviation = 0.5;  ///< |rho/rho0 - 1| above this counts as bad_density [-]
+  /// Wall pressure correction (paper section 3.2, mDBC); off by default (plain DBC).
+  WallCorrectionParams wall_correction;
 };
 
 /// Fluid particles in trouble after the last step (they are kept, not removed).
@@ -98,6 +104,8 @@ class Solver {
   const Health& worst_health() const { return worst_; }
   /// Rate evaluations so far (2 per Symplectic step, 1 per Verlet step).
   std::size_t rate_evaluations() const;
+  /// Counts of the wall correction at the last rate evaluation (all zero when it is off).
+  const WallCorrectionStats& wall_correction_stats() const { return wall_stats_; }
 
   /// sum over fluid particles of m |v|^2 / 2 [J] (per metre of span in 2-D).
   double kinetic_energy() const;
@@ -126,6 +134,7 @@ class Solver {
   std::size_t steps_ = 0;
   Health health_;
   Health worst_;
+  WallCorrectionStats wall_stats_;
 };
 
 extern template class Solver<2>;

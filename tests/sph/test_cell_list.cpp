@@ -380,6 +380,107 @@ TYPED_TEST(CellListTest, ConcurrentNeighbourQueriesAgreeWithSerialOnes) {
   EXPECT_EQ(parallel, serial);
 }
 
+// The forward stencils of all cells, walked from every slot, give every brute-force pair once;
+// the blocks of the four colours cover every non-empty cell once, and the particles the pairs of
+// two blocks of the same colour touch are disjoint (what makes compute_rates race-free).
+template <int D>
+void expect_stencil_and_colours(const CellList<D>& cells, const std::vector<Vec<D>>& x,
+                                double radius, Index rows_per_block) {
+  using Block = typename CellList<D>::Block;
+  const auto& order = cells.order();
+  const auto& xs = cells.sorted_positions();
+  ASSERT_EQ(xs.size(), x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) ASSERT_EQ(xs[k], x[order[k]]);
+  std::vector<Pair> got, expected;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      if (neighbours_bf(x, i, j, radius)) expected.emplace_back(Index(i), Index(j));
+    }
+  }
+  // Which block (colour, index) touches which slot; -1: none yet.
+  std::vector<std::vector<int>> touched(CellList<D>::kColours, std::vector<int>(x.size(), -1));
+  std::vector<int> cell_seen(cells.cell_count(), 0);
+  std::vector<Block> blocks;
+  for (int colour = 0; colour < CellList<D>::kColours; ++colour) {
+    cells.colour_blocks(colour, rows_per_block, blocks);
+    for (std::size_t t = 0; t < blocks.size(); ++t) {
+      const Block& bl = blocks[t];
+      EXPECT_LT(bl.first_slot, bl.end_slot);
+      EXPECT_EQ(bl.first_slot, cells.cell_begin(bl.first_cell));
+      EXPECT_EQ(bl.end_slot, cells.cell_begin(bl.end_cell));
+      auto touch = [&](Index slot) {
+        int& owner = touched[colour][slot];
+        EXPECT_TRUE(owner == -1 || owner == static_cast<int>(t))
+            << "colour " << colour << ": blocks " << owner << " and " << t << " share slot "
+            << slot;
+        owner = static_cast<int>(t);
+      };
+      for (std::size_t c = bl.first_cell; c < bl.end_cell; ++c) {
+        ++cell_seen[c];
+        const auto fs = cells.forward_stencil(c);
+        for (Index a = cells.cell_begin(c); a < cells.cell_end(c); ++a) {
+          touch(a);
+          auto candidate = [&](Index b) {
+            touch(b);
+            if ((xs[a] - xs[b]).squaredNorm() < radius * radius) {
+              got.emplace_back(std::min(order[a], order[b]), std::max(order[a], order[b]));
+            }
+          };
+          for (Index b = a + 1; b < fs.own_end; ++b) candidate(b);
+          for (int q = 0; q < fs.count; ++q) {
+            for (Index b = fs.ranges[q].first; b < fs.ranges[q].second; ++b) candidate(b);
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t c = 0; c < cells.cell_count(); ++c) {
+    // Every non-empty cell in exactly one block; an empty one in at most one.
+    if (cells.cell_begin(c) != cells.cell_end(c)) {
+      EXPECT_EQ(cell_seen[c], 1) << "cell " << c;
+    } else {
+      EXPECT_LE(cell_seen[c], 1) << "cell " << c;
+    }
+  }
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, expected);
+}
+
+TYPED_TEST(CellListTest, ForwardStencilsAndColouredBlocksGiveEveryPairOnceWithoutOverlap) {
+  constexpr int D = TypeParam::value;
+  const Box<D> b = test_box<D>();
+  const std::vector<Vec<D>> x = random_points(b, D == 2 ? 1200 : 1000, 41);
+  CellList<D> cells(b.cs, b.lower, b.upper);
+  cells.build(x);
+  for (Index rows : {2u, 3u, 4u, 100u}) {
+    SCOPED_TRACE(testing::Message() << "rows per block " << rows);
+    expect_stencil_and_colours(cells, x, b.cs, rows);
+    expect_stencil_and_colours(cells, x, 0.45 * b.cs, rows);
+  }
+  // Tiny grids: one and two cells along some coordinates.
+  for (double extent : {0.0, 0.15}) {
+    Box<D> t;
+    t.cs = 0.1;
+    t.lower = Vec<D>::Constant(1.0);
+    t.upper = t.lower + Vec<D>::Constant(extent);
+    t.upper[0] += 0.1;
+    const std::vector<Vec<D>> y = random_points(t, 150, 43);
+    CellList<D> small(t.cs, t.lower, t.upper);
+    small.build(y);
+    expect_stencil_and_colours(small, y, t.cs, 2);
+  }
+}
+
+TYPED_TEST(CellListTest, MemoryAccountingCoversTheArrays) {
+  constexpr int D = TypeParam::value;
+  const Box<D> b = test_box<D>();
+  const std::vector<Vec<D>> x = random_points(b, 500, 51);
+  CellList<D> cells(b.cs, b.lower, b.upper);
+  cells.build(x);
+  EXPECT_GE(cells.particle_bytes(), x.size() * (3 * sizeof(Index) + sizeof(Vec<D>)));
+  EXPECT_GE(cells.cell_bytes(), (cells.cell_count() + 1) * sizeof(Index));
+}
+
 TEST(CellList, RejectsBadGrids) {
   const Vec<2> lo(0.0, 0.0), hi(1.0, 0.5);
   EXPECT_THROW(CellList<2>(0.0, lo, hi), InputError);

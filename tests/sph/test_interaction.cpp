@@ -1,7 +1,9 @@
 // Particle interaction of the SPH core (sph_client/sph/interaction.hpp): momentum (paper eq. 5),
 // artificial viscosity (eq. 6), continuity (eq. 7) and delta-SPH (eq. 9) on particle lattices,
 // against analytic fields, exact invariants (still water, rigid translation, momentum), a
-// brute-force O(N^2) oracle and across OpenMP thread counts.
+// brute-force O(N^2) oracle, the gather form particle_rates (compute_rates evaluates each pair
+// once and adds it to both particles) and across OpenMP thread counts; the fast evaluations
+// (WholePower, HydrostaticSeries) against std::pow.
 //
 // Numbers: dp = 0.01 m and h = 2 dp are the paper's 2-D case (section 4, table 2); rho0 =
 // 1000 kg/m^3, gamma = 7, alpha = 0.01 and delta = 0.1 the paper's values (section 2); c0 =
@@ -189,11 +191,108 @@ TEST(InteractionEquations, DeltaSphIsDiffusiveAndFourtakasRemovesHydrostatics) {
 }
 
 TEST(InteractionEquations, UpdatePressureIsTheEos) {
+  // gamma = 7 goes through WholePower: equal to eos.pressure (std::pow) within the bound
+  // gamma 2^-52 B (rho/rho0)^gamma that WholePower documents (plus the rounding of p itself);
+  // gamma = 7.5 through std::pow: bit for bit.
   Particles<2> P = lattice2(5, 5);
   for (std::size_t a = 0; a < P.size(); ++a) P.rho[a] = 995.0 + 0.5 * static_cast<double>(a);
-  const TaitEos eos = eos_for_depth(0.3);
+  TaitEos eos = eos_for_depth(0.3);
+  update_pressure(P, eos);
+  double worst = 0.0;
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    const double ref = eos.pressure(P.rho[a]);
+    const double bound = (7.0 * 0x1p-52) * eos.B() * std::pow(P.rho[a] / kRho0, 7.0) +
+                         0x1p-52 * std::abs(ref);
+    EXPECT_NEAR(P.p[a], ref, bound) << a;
+    worst = std::max(worst, std::abs(P.p[a] - ref) / bound);
+  }
+  std::printf("update_pressure: worst |p - p_pow| = %.2f of the bound\n", worst);
+  eos.gamma = 7.5;
   update_pressure(P, eos);
   for (std::size_t a = 0; a < P.size(); ++a) EXPECT_EQ(P.p[a], eos.pressure(P.rho[a]));
+}
+
+TEST(InteractionEquations, WholePowerMatchesStdPow) {
+  EXPECT_EQ(WholePower::exponent_of(7.0), 7);
+  EXPECT_EQ(WholePower::exponent_of(1.0), 1);
+  EXPECT_EQ(WholePower::exponent_of(7.5), 0);
+  EXPECT_EQ(WholePower::exponent_of(0.5), 0);
+  EXPECT_EQ(WholePower::exponent_of(17.0), 0);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0.5, 1.5);  // rho/rho0 far beyond any run's range
+  double worst = 0.0;
+  for (int n = 1; n <= 16; ++n) {
+    for (int t = 0; t < 2000; ++t) {
+      const double x = u(rng);
+      const double ref = std::pow(x, n);  // glibc pow: correctly rounded in practice
+      const double rel = std::abs(WholePower::of(x, n) / ref - 1.0);
+      EXPECT_LE(rel, n * 0x1p-52) << "x = " << x << ", n = " << n;
+      worst = std::max(worst, rel / (n * 0x1p-52));
+    }
+  }
+  std::printf("WholePower: worst relative error %.2f of n 2^-52\n", worst);
+}
+
+// rho0 ((1 + x)^(1/gamma) - 1) in long double, as the reference for HydrostaticSeries.
+long double hydrostatic_ref(const TaitEos& eos, double g_dot_r) {
+  const long double x = -static_cast<long double>(eos.rho0) * g_dot_r / eos.B();
+  return static_cast<long double>(eos.rho0) * std::expm1(std::log1p(x) / eos.gamma);
+}
+
+TEST(InteractionEquations, HydrostaticSeriesMatchesTheExactFormWithoutPow) {
+  // The three regimes: K = 8 (the dam break), K = 16 and the std::pow fallback, chosen from the
+  // largest |x| = rho0 |g| 2h / B of the case.
+  struct Case {
+    double c0;
+    int order;
+  };
+  const Case cases[] = {{88.6, 8}, {28.0, 8}, {10.0, 16}, {5.0, 0}};
+  for (const Case& cs : cases) {
+    TaitEos eos;
+    eos.rho0 = kRho0;
+    eos.c0 = cs.c0;
+    const double y_max = kG * 2.0 * kH;
+    const HydrostaticSeries series(eos, y_max);
+    EXPECT_EQ(series.order(), cs.order) << "c0 " << cs.c0;
+    std::mt19937 rng(22);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double worst_ref = 0.0, worst_pow = 0.0;
+    for (int t = 0; t < 4000; ++t) {
+      // Uniform in [-y_max, y_max], and log-spaced down to 1e-12 y_max (nearly level pairs).
+      const double tiny = std::copysign(std::pow(10.0, -12.0 * std::abs(u(rng))), u(rng));
+      const double y = t % 2 ? y_max * u(rng) : y_max * tiny;
+      double h_ab = 0.0, h_ba = 0.0;
+      if (cs.order == 8) series.both<8>(y, h_ab, h_ba);
+      if (cs.order == 16) series.both<16>(y, h_ab, h_ba);
+      if (cs.order == 0) series.both_pow(y, h_ab, h_ba);
+      EXPECT_EQ(h_ab, series(y));
+      for (double sign : {1.0, -1.0}) {
+        const double got = sign > 0 ? h_ab : h_ba;
+        const long double ref = hydrostatic_ref(eos, sign * y);
+        const double pow_form = DeltaSph::hydrostatic_difference(eos, sign * y);
+        if (cs.order != 0) {
+          // Series: the roundings of x = (-rho0/B) y, of the multiply-adds and of rho0 times the
+          // sum, about 3 ulp (the truncation error is < 1e-20, header).
+          const double rel = static_cast<double>(std::abs((got - ref) / ref));
+          EXPECT_LE(rel, 1e-15) << "y = " << sign * y;
+          worst_ref = std::max(worst_ref, rel);
+        }
+        // Against the std::pow form: within that form's own rounding, rho0 2^-52 absolute (it
+        // rounds 1 + x and cancels the 1), plus 1e-15 relative.
+        const double diff = std::abs(got - pow_form);
+        EXPECT_LE(diff, eos.rho0 * 0x1p-52 + 1e-15 * std::abs(pow_form)) << "y = " << sign * y;
+        worst_pow = std::max(worst_pow, diff / (eos.rho0 * 0x1p-52));
+      }
+    }
+    std::printf(
+        "hydrostatic series c0 = %.1f m/s (K = %d): worst relative error vs long double %.2e, "
+        "|series - pow form| <= %.2f rho0 2^-52\n",
+        cs.c0, cs.order, worst_ref, worst_pow);
+  }
+  // Level pairs: exactly zero, as the pow form.
+  TaitEos eos = eos_for_depth(2.0);
+  const HydrostaticSeries series(eos, kG * 2.0 * kH);
+  EXPECT_EQ(series(0.0), 0.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -541,25 +640,121 @@ TEST(Interaction, MatchesBruteForceOracleIn3D) {
   EXPECT_DOUBLE_EQ(r.max_visc, o.max_visc);
 }
 
-TEST(Interaction, BitIdenticalWithOneAndTwoThreads) {
+// The symmetric pair loop of compute_rates against the gather form particle_rates (the reference
+// written term by term with the equation structs) in every variant: sound speed, ViscoBoundFactor,
+// delta-SPH form and near-boundary rule, and the three evaluations of the Fourtakas term.
+template <int D>
+void expect_symmetric_matches_gather(const Particles<D>& P0, InteractionParams<D> prm,
+                                     const char* what) {
+  using Speed = typename InteractionParams<D>::ViscositySoundSpeed;
+  Particles<D> P = P0;
+  update_pressure(P, prm.eos);
+  const CellList<D> cells = cells_for(P, prm.h);
+  int variants = 0;
+  for (auto speed : {Speed::reference_c0, Speed::pair_mean})
+    for (double vbf : {1.0, 0.0, 0.5})
+      for (auto form : {DeltaSph::Form::molteni_colagrossi, DeltaSph::Form::fourtakas})
+        for (auto nb :
+             {DeltaSph::NearBoundary::off_for_particle, DeltaSph::NearBoundary::skip_pairs})
+          for (double delta : {0.1, 0.0}) {
+            prm.visc_sound_speed = speed;
+            prm.visco_bound_factor = vbf;
+            prm.delta_sph.form = form;
+            prm.delta_sph.near_boundary = nb;
+            prm.delta_sph.delta = delta;
+            Rates<D> r;
+            compute_rates(P, cells, prm, r);
+            double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0, mv = 0.0;
+            for (std::size_t a = 0; a < P.size(); ++a) {
+              const ParticleRates<D> g = particle_rates(P, cells, prm, a);
+              acc_err = std::max(acc_err, (r.acc[a] - g.acc).norm());
+              drho_err = std::max(drho_err, std::abs(r.drho[a] - g.drho));
+              acc_scale = std::max(acc_scale, g.acc.norm());
+              drho_scale = std::max(drho_scale, std::abs(g.drho));
+              mv = std::max(mv, g.max_visc);
+              if (P.kind[a] != ParticleKind::fluid) {
+                EXPECT_EQ(r.acc[a], Vec<D>::Zero());
+              }
+            }
+            EXPECT_LT(acc_err, 1e-12 * acc_scale) << what << " variant " << variants;
+            EXPECT_LT(drho_err, 1e-12 * drho_scale) << what << " variant " << variants;
+            EXPECT_EQ(r.max_visc, mv) << what;  // the same |v_ab . r_ab| / (r^2 + eta^2) values
+            ++variants;
+          }
+}
+
+TEST(Interaction, SymmetricPairLoopMatchesTheGatherForm) {
+  Particles<2> P = wall_case(15);
+  for (double c0 : {0.0, 10.0, 5.0}) {  // Fourtakas series K = 8, K = 16, std::pow fallback
+    auto prm = params<2>(0.2, true);
+    if (c0 > 0.0) prm.eos.c0 = c0;
+    const HydrostaticSeries hs(prm.eos, kG * 2.0 * prm.h);
+    std::printf("symmetric vs gather, 2-D, c0 = %.1f m/s: Fourtakas series order %d\n",
+                prm.eos.c0, hs.order());
+    expect_symmetric_matches_gather(P, prm, "2-D");
+  }
+  Particles<3> P3 = lattice3(8);
+  perturb(P3, 0.25, 16);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> uv(-0.2, 0.2), ur(0.0, 8.0);
+  for (std::size_t a = 0; a < P3.size(); ++a) {
+    P3.rho[a] = kRho0 + ur(rng);
+    if (P3.pos[a][2] < 1.5 * kDp || P3.pos[a][0] < 0.5 * kDp) {
+      P3.kind[a] = ParticleKind::wall;
+    } else {
+      P3.vel[a] = Vec<3>(uv(rng), uv(rng), uv(rng));
+    }
+  }
+  expect_symmetric_matches_gather(P3, params<3>(0.2, true), "3-D");
+}
+
+TEST(Interaction, WorkspaceIsReusedWithoutAllocating) {
+  Particles<2> P = wall_case(18);
+  auto prm = params<2>(0.2, true);
+  update_pressure(P, prm.eos);
+  const CellList<2> cells = cells_for(P, prm.h);
+  InteractionWorkspace<2> ws;
+  Rates<2> r1, r2;
+  compute_rates(P, cells, prm, r1, ws);
+  const void* data = ws.acc.data();
+  const std::size_t bytes = ws.memory_bytes();
+  EXPECT_GT(bytes, P.size() * (2 * sizeof(Vec<2>) + 6 * sizeof(double)));
+  compute_rates(P, cells, prm, r2, ws);
+  EXPECT_EQ(ws.acc.data(), data);
+  EXPECT_EQ(ws.memory_bytes(), bytes);
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    EXPECT_EQ(r1.acc[a], r2.acc[a]);
+    EXPECT_EQ(r1.drho[a], r2.drho[a]);
+  }
+}
+
+// compute_rates adds each particle's pair terms in an order fixed by the cell grid (blocks of
+// cells, colour by colour), not by the threads: bit-identical for any thread count.
+TEST(Interaction, BitIdenticalWithOneTwoAndThreeThreads) {
 #ifndef _OPENMP
   GTEST_SKIP() << "built without OpenMP";
 #else
+  using Speed = InteractionParams<2>::ViscositySoundSpeed;
   Particles<2> P = wall_case(12);
   auto prm = params<2>(0.2, true);
   prm.delta_sph.form = DeltaSph::Form::fourtakas;
   update_pressure(P, prm.eos);
   const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  const Rates<2> one = rates_of(P, prm);
-  omp_set_num_threads(2);
-  const Rates<2> two = rates_of(P, prm);
-  omp_set_num_threads(saved);
-  for (std::size_t a = 0; a < P.size(); ++a) {
-    EXPECT_EQ(one.acc[a], two.acc[a]) << a;
-    EXPECT_EQ(one.drho[a], two.drho[a]) << a;
+  for (auto speed : {Speed::reference_c0, Speed::pair_mean}) {
+    prm.visc_sound_speed = speed;
+    omp_set_num_threads(1);
+    const Rates<2> one = rates_of(P, prm);
+    for (int threads : {2, 3}) {
+      omp_set_num_threads(threads);
+      const Rates<2> many = rates_of(P, prm);
+      for (std::size_t a = 0; a < P.size(); ++a) {
+        EXPECT_EQ(one.acc[a], many.acc[a]) << a;
+        EXPECT_EQ(one.drho[a], many.drho[a]) << a;
+      }
+      EXPECT_EQ(one.max_visc, many.max_visc);
+    }
   }
-  EXPECT_EQ(one.max_visc, two.max_visc);
+  omp_set_num_threads(saved);
 #endif
 }
 

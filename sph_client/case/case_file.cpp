@@ -1,0 +1,359 @@
+#include "sph_client/case/case_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "common/input_error.hpp"
+#include "common/json_fields.hpp"
+
+namespace wavebroker::sph {
+
+namespace {
+
+constexpr std::size_t kMaxShapes = 10000, kMaxPoints = 100000, kMaxGauges = 1000;
+
+double positive(const JsonFields& f, const char* key) {
+  const double v = f.number(key);
+  if (!(v > 0.0) || !std::isfinite(v)) f.fail(key, "expected a positive number");
+  return v;
+}
+
+double positive_or(const JsonFields& f, const char* key, double fallback) {
+  return f.has(key) ? positive(f, key) : fallback;
+}
+
+double non_negative_or(const JsonFields& f, const char* key, double fallback) {
+  if (!f.has(key)) return fallback;
+  const double v = f.number(key);
+  if (!(v >= 0.0) || !std::isfinite(v)) f.fail(key, "expected a number >= 0");
+  return v;
+}
+
+Vec<2> vec2(const JsonFields& f, const char* key) {
+  const auto v = f.numbers(key, 2);
+  if (v.size() != 2) f.fail(key, "expected [x, z]");
+  const Vec<2> x(v[0], v[1]);
+  if (!x.allFinite()) f.fail(key, "expected finite numbers");
+  return x;
+}
+
+std::vector<Vec<2>> points(const JsonFields& f, const char* key) {
+  const auto& arr = f.any(key);
+  if (!arr.is_array() || arr.size() > kMaxPoints) f.fail(key, "expected an array of [x, z] points");
+  std::vector<Vec<2>> out;
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    const auto& p = arr[k];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+      f.fail(key, "point " + std::to_string(k) + ": expected [x, z]");
+    }
+    out.emplace_back(p[0].get<double>(), p[1].get<double>());
+  }
+  return out;
+}
+
+template <class E>
+E choice(const JsonFields& f, const char* key, E fallback,
+         std::initializer_list<std::pair<const char*, E>> options) {
+  if (!f.has(key)) return fallback;
+  const std::string v = f.string(key);
+  std::string names;
+  for (const auto& [name, value] : options) {
+    if (v == name) return value;
+    names += names.empty() ? name : std::string(", ") + name;
+  }
+  f.fail(key, "unknown value \"" + v + "\" (expected one of " + names + ")");
+}
+
+Shape2 read_shape(const nlohmann::json& j, const std::string& where, bool fluid) {
+  const JsonFields f(j, where);
+  Shape2 s;
+  s.where = where;
+  const std::string kind = f.string("shape");
+  if (kind == "box") {
+    s.kind = Shape2::Kind::box;
+    fluid ? f.only({"shape", "lower", "upper", "velocity"}) : f.only({"shape", "lower", "upper"});
+    s.lower = vec2(f, "lower");
+    s.upper = vec2(f, "upper");
+  } else if (kind == "polygon") {
+    s.kind = Shape2::Kind::polygon;
+    fluid ? f.only({"shape", "points", "velocity"}) : f.only({"shape", "points"});
+    s.points = points(f, "points");
+  } else if (!fluid && kind == "tank") {
+    s.kind = Shape2::Kind::tank;
+    f.only({"shape", "lower", "upper", "layers"});
+    s.lower = vec2(f, "lower");
+    s.upper = vec2(f, "upper");
+  } else if (!fluid && kind == "line") {
+    s.kind = Shape2::Kind::line;
+    f.only({"shape", "points", "layers", "side"});
+    s.points = points(f, "points");
+    s.left_side = choice<bool>(f, "side", false, {{"right", false}, {"left", true}});
+  } else {
+    f.fail("shape", "unknown shape \"" + kind + "\" (expected " +
+                        (fluid ? "box or polygon" : "tank, box, polygon or line") + ")");
+  }
+  if (f.has("layers")) {
+    const double L = f.number("layers");
+    if (!(L >= 1.0 && L <= 64.0 && L == std::floor(L))) f.fail("layers", "expected an integer 1-64");
+    s.layers = static_cast<int>(L);
+  }
+  if (fluid && f.has("velocity")) s.velocity = vec2(f, "velocity");
+  return s;
+}
+
+std::vector<Shape2> read_shapes(const JsonFields& f, const char* key, bool fluid) {
+  std::vector<Shape2> out;
+  if (!f.has(key)) return out;
+  const auto& arr = f.any(key);
+  if (!arr.is_array() || arr.size() > kMaxShapes) f.fail(key, "expected an array of shapes");
+  for (std::size_t k = 0; k < arr.size(); ++k) {
+    out.push_back(read_shape(arr[k], f.path(key) + "[" + std::to_string(k) + "]", fluid));
+  }
+  return out;
+}
+
+GaugeSpec read_gauge(const nlohmann::json& j, const std::string& where) {
+  const JsonFields f(j, where);
+  GaugeSpec g;
+  g.name = f.string("name");
+  if (g.name.empty() || g.name.find_first_of(",\"\n\r") != std::string::npos) {
+    f.fail("name", "expected a non-empty name without commas, quotes or line breaks");
+  }
+  const std::string type = f.string("type");
+  if (type == "elevation") {
+    g.kind = GaugeSpec::Kind::elevation;
+    f.only({"name", "type", "x"});
+    g.at = Vec<2>(f.number("x"), 0.0);
+    if (!std::isfinite(g.at[0])) f.fail("x", "expected a finite number");
+  } else if (type == "pressure" || type == "velocity") {
+    g.kind = type == "pressure" ? GaugeSpec::Kind::pressure : GaugeSpec::Kind::velocity;
+    f.only({"name", "type", "at"});
+    g.at = vec2(f, "at");
+  } else if (type == "front") {
+    g.kind = GaugeSpec::Kind::front;
+    f.only({"name", "type", "z_max"});
+    if (f.has("z_max")) g.z_max = f.number("z_max");
+    if (std::isnan(g.z_max)) f.fail("z_max", "expected a number");
+  } else {
+    f.fail("type", "unknown gauge type \"" + type + "\" (expected elevation, pressure, velocity or front)");
+  }
+  return g;
+}
+
+}  // namespace
+
+CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
+  const JsonFields f(j, where);
+  f.only({"name", "dimension", "dp", "smoothing", "physics", "time", "geometry", "domain",
+          "gauges", "output", "stop_on_lost", "description"});
+  CaseSpec c;
+  c.name = f.string_or("name", "case");
+  if (f.has("dimension") && f.number("dimension") != 2.0) {
+    f.fail("dimension", "only 2-D case files are supported so far (expected 2)");
+  }
+  const double dp = positive(f, "dp");
+  if (f.has("stop_on_lost")) {
+    if (!f.any("stop_on_lost").is_boolean()) f.fail("stop_on_lost", "expected true or false");
+    c.stop_on_lost = f.any("stop_on_lost").get<bool>();
+  }
+
+  // Smoothing length: exactly one of h [m], h_over_dp, coefh (DualSPHysics: h = coefh sqrt(2) dp).
+  double h = 2.0 * dp;
+  if (f.has("smoothing")) {
+    const JsonFields s(f.object("smoothing"), f.path("smoothing"));
+    s.only({"h", "h_over_dp", "coefh"});
+    const int given = int(s.has("h")) + int(s.has("h_over_dp")) + int(s.has("coefh"));
+    if (given != 1) s.fail("h", "give exactly one of h [m], h_over_dp, coefh");
+    if (s.has("h")) h = positive(s, "h");
+    if (s.has("h_over_dp")) h = positive(s, "h_over_dp") * dp;
+    if (s.has("coefh")) h = positive(s, "coefh") * std::sqrt(2.0) * dp;
+  }
+  c.h_over_dp = h / dp;
+  if (c.h_over_dp < 1.0 || c.h_over_dp > 4.0) {
+    f.fail("smoothing", "h/dp = " + std::to_string(c.h_over_dp) + " is outside 1-4");
+  }
+
+  // Geometry (read before physics: h_swl defaults to the fluid regions' height).
+  const JsonFields g(f.object("geometry"), f.path("geometry"));
+  g.only({"origin", "fluid", "walls"});
+  c.geometry.dp = dp;
+  if (g.has("origin")) c.geometry.origin = vec2(g, "origin");
+  c.geometry.fluid = read_shapes(g, "fluid", true);
+  c.geometry.walls = read_shapes(g, "walls", false);
+  if (c.geometry.fluid.empty()) g.fail("fluid", "expected at least one fluid region");
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  for (const auto& s : c.geometry.fluid) {
+    if (s.kind == Shape2::Kind::box && !(s.upper[1] > s.lower[1] && s.upper[0] > s.lower[0])) {
+      throw InputError(s.where + ".upper: expected upper > lower along x and z");
+    }
+    if (s.kind == Shape2::Kind::box) {
+      z_lo = std::min(z_lo, s.lower[1]);
+      z_hi = std::max(z_hi, s.upper[1]);
+    }
+    for (const auto& p : s.points) {
+      z_lo = std::min(z_lo, p[1]);
+      z_hi = std::max(z_hi, p[1]);
+    }
+  }
+
+  // Physics.
+  auto& prm = c.solver.interaction;
+  prm.h = h;
+  double gravity = 9.81;
+  double c0 = 0.0, coefsound = 20.0;
+  {
+    const nlohmann::json empty = nlohmann::json::object();
+    const JsonFields p(f.has("physics") ? f.object("physics") : empty, f.path("physics"));
+    p.only({"rho0", "gamma", "g", "c0", "coefsound", "h_swl", "expected_velocity",
+            "viscosity_alpha", "visco_bound_factor", "viscosity_sound_speed", "delta_sph",
+            "delta_sph_form", "delta_sph_near_boundary", "wall_correction",
+            "clamp_wall_density", "max_density_deviation"});
+    prm.eos.rho0 = positive_or(p, "rho0", 1000.0);
+    prm.eos.gamma = positive_or(p, "gamma", 7.0);
+    gravity = positive_or(p, "g", 9.81);
+    if (p.has("c0") && p.has("coefsound")) p.fail("c0", "give c0 or coefsound, not both");
+    c0 = p.has("c0") ? positive(p, "c0") : 0.0;
+    coefsound = positive_or(p, "coefsound", 20.0);
+    if (!p.has("h_swl") && !(z_hi > z_lo && std::isfinite(z_hi - z_lo))) {
+      g.fail("fluid", "the fluid regions have no height (needed for c0 unless physics.h_swl is given)");
+    }
+    c.h_swl = positive_or(p, "h_swl", z_hi - z_lo);
+    c.expected_velocity = positive_or(p, "expected_velocity", std::sqrt(2.0 * gravity * c.h_swl));
+    prm.viscosity.alpha = non_negative_or(p, "viscosity_alpha", 0.01);
+    prm.visco_bound_factor = non_negative_or(p, "visco_bound_factor", 1.0);
+    using Speed = InteractionParams<2>::ViscositySoundSpeed;
+    prm.visc_sound_speed = choice<Speed>(p, "viscosity_sound_speed", Speed::reference_c0,
+                                         {{"c0", Speed::reference_c0}, {"pair_mean", Speed::pair_mean}});
+    prm.delta_sph.delta = non_negative_or(p, "delta_sph", 0.1);
+    prm.delta_sph.form = choice<DeltaSph::Form>(
+        p, "delta_sph_form", DeltaSph::Form::molteni_colagrossi,
+        {{"molteni_colagrossi", DeltaSph::Form::molteni_colagrossi},
+         {"fourtakas", DeltaSph::Form::fourtakas}});
+    prm.delta_sph.near_boundary = choice<DeltaSph::NearBoundary>(
+        p, "delta_sph_near_boundary", DeltaSph::NearBoundary::off_for_particle,
+        {{"off_for_particle", DeltaSph::NearBoundary::off_for_particle},
+         {"skip_pairs", DeltaSph::NearBoundary::skip_pairs}});
+    if (p.has("wall_correction")) {
+      if (!p.any("wall_correction").is_boolean()) p.fail("wall_correction", "expected true or false");
+      c.solver.wall_correction.enabled = p.any("wall_correction").get<bool>();
+    }
+    if (p.has("clamp_wall_density")) {
+      if (!p.any("clamp_wall_density").is_boolean()) p.fail("clamp_wall_density", "expected true or false");
+      c.solver.clamp_wall_density = p.any("clamp_wall_density").get<bool>();
+    }
+    c.solver.max_density_deviation = positive_or(p, "max_density_deviation", 0.5);
+  }
+  prm.gravity = Vec<2>(0.0, -gravity);
+  prm.eos.c0 = c0 > 0.0 ? c0 : speed_of_sound(coefsound, gravity, c.h_swl);
+  if (prm.eos.c0 < 10.0 * c.expected_velocity) {
+    c.warnings.push_back("c0 = " + std::to_string(prm.eos.c0) + " m/s is under 10x the largest "
+                         "expected velocity " + std::to_string(c.expected_velocity) +
+                         " m/s: density will vary by more than 1 %");
+  }
+  c.geometry.g = gravity;
+  c.geometry.eos = prm.eos;
+
+  // Time.
+  {
+    const JsonFields t(f.object("time"), f.path("time"));
+    t.only({"t_end", "scheme", "cfl", "verlet_euler_every", "dt_min", "dt_max"});
+    c.t_end = positive(t, "t_end");
+    using Scheme = SolverConfig<2>::Scheme;
+    c.solver.scheme = choice<Scheme>(t, "scheme", Scheme::symplectic,
+                                     {{"symplectic", Scheme::symplectic}, {"verlet", Scheme::verlet}});
+    c.solver.time_step.cfl = positive_or(t, "cfl", 0.2);
+    c.solver.time_step.dt_min = non_negative_or(t, "dt_min", 0.0);
+    c.solver.time_step.dt_max = positive_or(t, "dt_max", std::numeric_limits<double>::infinity());
+    if (t.has("verlet_euler_every")) {
+      const double n = t.number("verlet_euler_every");
+      if (!(n >= 1.0 && n <= 1e6 && n == std::floor(n))) t.fail("verlet_euler_every", "expected an integer >= 1");
+      c.solver.verlet_euler_every = static_cast<int>(n);
+    }
+    try {
+      c.solver.time_step.validate();
+    } catch (const InputError& e) {
+      t.fail("cfl", e.what());
+    }
+  }
+
+  if (f.has("domain")) {
+    const JsonFields d(f.object("domain"), f.path("domain"));
+    d.only({"lower", "upper"});
+    c.solver.domain_lower = vec2(d, "lower");
+    c.solver.domain_upper = vec2(d, "upper");
+    if (!(c.solver.domain_upper.array() > c.solver.domain_lower.array()).all()) {
+      d.fail("upper", "expected upper > lower along x and z");
+    }
+    c.domain_given = true;
+  }
+
+  if (f.has("gauges")) {
+    const auto& arr = f.any("gauges");
+    if (!arr.is_array() || arr.size() > kMaxGauges) f.fail("gauges", "expected an array of gauges");
+    std::set<std::string> columns{"t"};  // every gauges.csv column must be unique
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+      c.gauges.push_back(read_gauge(arr[k], f.path("gauges") + "[" + std::to_string(k) + "]"));
+      const GaugeSpec& g = c.gauges.back();
+      std::vector<std::string> mine{g.name};
+      if (g.kind == GaugeSpec::Kind::velocity) mine = {g.name + "_u", g.name + "_w"};
+      for (const auto& col : mine) {
+        if (!columns.insert(col).second) {
+          throw InputError(f.path("gauges") + "[" + std::to_string(k) + "].name: \"" + g.name +
+                           "\" gives the column \"" + col + "\", which is used twice");
+        }
+      }
+    }
+  }
+
+  if (f.has("output")) {
+    const JsonFields o(f.object("output"), f.path("output"));
+    o.only({"vtk_every", "gauges_every", "diagnostics_every", "progress_every"});
+    c.output.vtk_every = non_negative_or(o, "vtk_every", 0.0);
+    c.output.gauges_every = non_negative_or(o, "gauges_every", 0.0);
+    c.output.diagnostics_every = non_negative_or(o, "diagnostics_every", 0.0);
+    c.output.progress_every = non_negative_or(o, "progress_every", 2.0);
+  }
+  return c;
+}
+
+CaseSpec load_case(const std::string& path) { return read_case(load_case_json(path), "case"); }
+
+nlohmann::json load_case_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the case file");
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {  // parse_error, out_of_range (1e400), ...
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  return j;
+}
+
+void finish_case(CaseSpec& spec, const Geometry2& geometry) {
+  auto& s = spec.solver;
+  if (!spec.domain_given) {
+    const double margin = 2.0 * s.interaction.h;
+    double z_fluid_lo = std::numeric_limits<double>::infinity(), z_fluid_hi = -z_fluid_lo;
+    for (std::size_t i = 0; i < geometry.fluid_count; ++i) {
+      z_fluid_lo = std::min(z_fluid_lo, geometry.particles.pos[i][1]);
+      z_fluid_hi = std::max(z_fluid_hi, geometry.particles.pos[i][1]);
+    }
+    s.domain_lower = geometry.lower - Vec<2>::Constant(margin);
+    s.domain_upper = geometry.upper + Vec<2>(margin, margin + (z_fluid_hi - z_fluid_lo));
+    return;
+  }
+  for (std::size_t i = 0; i < geometry.particles.size(); ++i) {
+    const Vec<2>& x = geometry.particles.pos[i];
+    if (!((x.array() >= s.domain_lower.array()).all() && (x.array() <= s.domain_upper.array()).all())) {
+      throw InputError("case.domain: particle at (" + std::to_string(x[0]) + ", " +
+                       std::to_string(x[1]) + ") lies outside the domain box");
+    }
+  }
+}
+
+}  // namespace wavebroker::sph

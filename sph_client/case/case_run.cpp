@@ -1,0 +1,241 @@
+#include "sph_client/case/case_run.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "common/log.hpp"
+#include "sph_client/case/table_output.hpp"
+#include "sph_client/case/vtk_writer.hpp"
+#include "sph_client/sph/gauges.hpp"
+
+namespace wavebroker::sph {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Output on a fixed grid of simulated times: due() once the time passes the next grid point
+// (every = 0: every step).
+class Schedule {
+ public:
+  explicit Schedule(double every) : every_(every) {}
+  bool due(double t) {
+    if (every_ <= 0.0) return true;
+    if (t + 1e-12 < next_) return false;
+    next_ = (std::floor(t / every_ + 1e-9) + 1.0) * every_;
+    return true;
+  }
+  bool enabled() const { return every_ > 0.0; }
+
+ private:
+  double every_;
+  double next_ = 0.0;
+};
+
+std::vector<std::string> gauge_columns(const CaseSpec& spec) {
+  std::vector<std::string> cols{"t"};
+  for (const auto& g : spec.gauges) {
+    if (g.kind == GaugeSpec::Kind::velocity) {
+      cols.push_back(g.name + "_u");
+      cols.push_back(g.name + "_w");
+    } else {
+      cols.push_back(g.name);
+    }
+  }
+  return cols;
+}
+
+std::vector<double> gauge_row(const CaseSpec& spec, const Solver<2>& solver) {
+  const auto& P = solver.particles();
+  const auto& prm = spec.solver.interaction;
+  const double dp = spec.geometry.dp;
+  std::vector<double> row{solver.time()};
+  for (const auto& g : spec.gauges) {
+    switch (g.kind) {
+      case GaugeSpec::Kind::elevation:
+        row.push_back(surface_elevation<2>(P, g.at, spec.solver.domain_lower[1],
+                                           spec.solver.domain_upper[1], prm.h, dp,
+                                           prm.eos.rho0 * dp * dp));
+        break;
+      case GaugeSpec::Kind::pressure:
+        row.push_back(point_sample<2>(P, prm.eos, prm.h, g.at).p);
+        break;
+      case GaugeSpec::Kind::velocity: {
+        const auto s = point_sample<2>(P, prm.eos, prm.h, g.at);
+        row.push_back(s.v[0]);
+        row.push_back(s.v[1]);
+        break;
+      }
+      case GaugeSpec::Kind::front:
+        row.push_back(fluid_front<2>(P, g.z_max));
+        break;
+    }
+  }
+  return row;
+}
+
+const std::vector<std::string> kDiagnosticColumns = {
+    "t", "step", "dt", "kinetic", "potential", "elastic", "wall_elastic", "total", "fluid_mass",
+    "fluid_volume", "fluid", "left_domain", "bad_density"};
+
+std::vector<double> diagnostic_row(const CaseSpec& spec, const Solver<2>& solver, EnergyBudget& e) {
+  e = energy_budget<2>(solver.particles(), spec.solver.interaction.eos, spec.solver.interaction.gravity);
+  std::size_t fluid = 0;
+  for (auto k : solver.particles().kind) fluid += k == ParticleKind::fluid;
+  return {solver.time(), static_cast<double>(solver.steps()), solver.last_dt(), e.kinetic,
+          e.potential, e.elastic, e.wall_elastic, e.total(), e.mass, e.volume,
+          static_cast<double>(fluid), static_cast<double>(solver.health().left_domain),
+          static_cast<double>(solver.health().bad_density)};
+}
+
+std::string clock_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0.0) return "?";
+  const long s = std::lround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+}  // namespace
+
+RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic<bool>* stop) {
+  const auto log = logger("sph");
+  Geometry2 geo = fill_geometry(spec.geometry);
+  finish_case(spec, geo);
+  for (const auto& w : spec.warnings) log->warn("{}", w);
+  const auto& prm = spec.solver.interaction;
+  log->info("case {}: {} fluid + {} wall particles (dropped: {} fluid points near walls, {} "
+            "duplicate wall points), dp = {} m, h = {:.5g} m (h/dp = {:.4g}), c0 = {:.4g} m/s, "
+            "B = {:.6g} Pa, domain [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m",
+            spec.name, geo.fluid_count, geo.wall_count, geo.fluid_dropped_near_walls,
+            geo.walls_dropped_as_duplicates, spec.geometry.dp, prm.h, spec.h_over_dp, prm.eos.c0,
+            prm.eos.B(), spec.solver.domain_lower[0], spec.solver.domain_upper[0],
+            spec.solver.domain_lower[1], spec.solver.domain_upper[1]);
+
+  for (const auto& g : spec.gauges) {
+    const bool inside = (g.at.array() >= spec.solver.domain_lower.array()).all() &&
+                        (g.at.array() <= spec.solver.domain_upper.array()).all();
+    if (g.kind != GaugeSpec::Kind::front && !inside && g.kind != GaugeSpec::Kind::elevation) {
+      log->warn("gauge {} at ({}, {}) lies outside the domain box: it will read NaN", g.name,
+                g.at[0], g.at[1]);
+    }
+    if (g.kind == GaugeSpec::Kind::elevation &&
+        !(g.at[0] >= spec.solver.domain_lower[0] && g.at[0] <= spec.solver.domain_upper[0])) {
+      log->warn("elevation gauge {} at x = {} lies outside the domain box: it will read NaN",
+                g.name, g.at[0]);
+    }
+  }
+  std::filesystem::create_directories(out_dir);
+  Solver<2> solver(std::move(geo.particles), spec.solver);
+  TableOutput gauges(out_dir + "/gauges.csv", gauge_columns(spec));
+  TableOutput diagnostics(out_dir + "/diagnostics.csv", kDiagnosticColumns);
+  std::optional<VtkSeriesWriter> vtk;
+  if (spec.output.vtk_every > 0.0) vtk.emplace(out_dir, "particles");
+  Schedule gauge_due(spec.output.gauges_every), diag_due(spec.output.diagnostics_every),
+      vtk_due(spec.output.vtk_every);
+
+  RunSummary sum;
+  sum.particles = solver.particles().size();
+  sum.fluid = geo.fluid_count;
+  EnergyBudget e;
+  std::size_t gauge_step = SIZE_MAX, diag_step = SIZE_MAX, vtk_step = SIZE_MAX;  // last written
+  const auto record = [&] {
+    if (gauge_due.due(solver.time())) {
+      gauges.append(gauge_row(spec, solver));
+      gauge_step = solver.steps();
+    }
+    if (diag_due.due(solver.time())) {
+      diagnostics.append(diagnostic_row(spec, solver, e));
+      diag_step = solver.steps();
+    }
+    if (vtk && vtk_due.due(solver.time())) {
+      vtk->write<2>(solver.particles(), prm.eos, solver.time());
+      vtk_step = solver.steps();
+    }
+  };
+  const auto write_h5 = [&] {
+    const std::string h5 = out_dir + "/run.h5";
+    gauges.write_hdf5(h5, "gauges", true);
+    diagnostics.write_hdf5(h5, "diagnostics", false);
+  };
+
+  const auto start = Clock::now();
+  auto last_progress = start;
+  std::size_t steps_at_last = 0;
+  double t_at_last = 0.0;
+  Health reported;
+  try {
+    diagnostic_row(spec, solver, e);
+    sum.energy_start = e.total();
+    sum.mass_start = e.mass;
+    record();
+    while (solver.time() < spec.t_end) {
+      if (stop && stop->load()) {
+        log->warn("stop requested at t = {:.4f} s: writing what was recorded", solver.time());
+        sum.stopped_early = true;
+        break;
+      }
+      solver.step();
+      record();
+      const Health& h = solver.health();
+      if (h.left_domain > reported.left_domain || h.bad_density > reported.bad_density) {
+        log->warn("t = {:.4f} s: {} fluid particles out of the domain box, {} with a bad density "
+                  "(kept, not removed)", solver.time(), h.left_domain, h.bad_density);
+        reported = h;
+        if (spec.stop_on_lost) {
+          sum.stopped_early = true;
+          break;
+        }
+      }
+      const auto now = Clock::now();
+      const double since = std::chrono::duration<double>(now - last_progress).count();
+      if (spec.output.progress_every > 0.0 && since >= spec.output.progress_every) {
+        const double rate = static_cast<double>(solver.steps() - steps_at_last) / since;
+        const double sim_rate = (solver.time() - t_at_last) / since;
+        log->info("t = {:.4f} / {:.4f} s ({:.0f} %), step {}, {:.1f} steps/s, {:.2f} M "
+                  "particle-steps/s, {} particles, ETA {}",
+                  solver.time(), spec.t_end, 100.0 * solver.time() / spec.t_end, solver.steps(),
+                  rate, rate * static_cast<double>(sum.particles) * 1e-6, sum.particles,
+                  clock_text((spec.t_end - solver.time()) / sim_rate));
+        last_progress = now;
+        steps_at_last = solver.steps();
+        t_at_last = solver.time();
+      }
+    }
+  } catch (...) {
+    log->error("run stopped by an error at t = {:.4f} s; writing what was recorded", solver.time());
+    try {
+      write_h5();
+    } catch (const std::exception& h5_error) {  // keep the original error
+      log->error("{}", h5_error.what());
+    }
+    throw;
+  }
+  // A final row and snapshot at the end time, unless the last step already wrote them.
+  if (gauge_step != solver.steps()) gauges.append(gauge_row(spec, solver));
+  if (diag_step != solver.steps()) diagnostics.append(diagnostic_row(spec, solver, e));
+  if (vtk && vtk_step != solver.steps()) vtk->write<2>(solver.particles(), prm.eos, solver.time());
+  e = energy_budget<2>(solver.particles(), prm.eos, prm.gravity);
+  write_h5();
+
+  sum.t_end = solver.time();
+  sum.steps = solver.steps();
+  sum.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  sum.worst = solver.worst_health();
+  sum.energy_end = e.total();
+  sum.mass_end = e.mass;
+  log->info("done: t = {:.4f} s in {} steps, {:.1f} s wall ({:.1f} steps/s, {:.2f} M "
+            "particle-steps/s); energy {:.6g} -> {:.6g} J/m; worst health: {} out of the domain, "
+            "{} bad density; {} VTK snapshots; output in {}",
+            sum.t_end, sum.steps, sum.wall_seconds, static_cast<double>(sum.steps) / sum.wall_seconds,
+            static_cast<double>(sum.steps * sum.particles) / sum.wall_seconds * 1e-6,
+            sum.energy_start, sum.energy_end, sum.worst.left_domain, sum.worst.bad_density,
+            vtk ? vtk->snapshots() : 0, out_dir);
+  return sum;
+}
+
+}  // namespace wavebroker::sph

@@ -1,0 +1,167 @@
+// Case files (sph_client/case/case_file.hpp): defaults, the smoothing-length forms, and clear
+// errors naming the key for every kind of mistake.
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/input_error.hpp"
+#include "sph_client/case/case_file.hpp"
+
+namespace wavebroker::sph {
+namespace {
+
+nlohmann::json minimal() {
+  return nlohmann::json::parse(R"({
+    "dp": 0.02,
+    "time": {"t_end": 0.5},
+    "geometry": {
+      "fluid": [{"shape": "box", "lower": [0, 0], "upper": [1, 0.5]}],
+      "walls": [{"shape": "tank", "lower": [0, 0], "upper": [2, 1], "layers": 3}]
+    }
+  })");
+}
+
+std::string error_of(const nlohmann::json& j) {
+  try {
+    read_case(j);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CaseFile, DefaultsAreThePapersAndDualSPHysicsChoices) {
+  const CaseSpec c = read_case(minimal());
+  const auto& prm = c.solver.interaction;
+  EXPECT_DOUBLE_EQ(prm.h, 0.04);  // h = 2 dp (paper table 2)
+  EXPECT_DOUBLE_EQ(c.h_over_dp, 2.0);
+  EXPECT_DOUBLE_EQ(prm.eos.rho0, 1000.0);
+  EXPECT_DOUBLE_EQ(prm.eos.gamma, 7.0);
+  EXPECT_DOUBLE_EQ(c.h_swl, 0.5);  // the fluid regions' height
+  EXPECT_NEAR(prm.eos.c0, 20.0 * std::sqrt(9.81 * 0.5), 1e-12);  // coefsound 20
+  EXPECT_DOUBLE_EQ(prm.viscosity.alpha, 0.01);
+  EXPECT_DOUBLE_EQ(prm.delta_sph.delta, 0.1);
+  EXPECT_DOUBLE_EQ(c.solver.time_step.cfl, 0.2);
+  EXPECT_EQ(c.solver.scheme, SolverConfig<2>::Scheme::symplectic);
+  EXPECT_DOUBLE_EQ(prm.gravity[1], -9.81);
+  EXPECT_FALSE(c.domain_given);
+  EXPECT_TRUE(c.warnings.empty());
+}
+
+TEST(CaseFile, SmoothingLengthInEveryForm) {
+  auto j = minimal();
+  j["smoothing"] = {{"coefh", 1.0}};  // DualSPHysics 2-D: h = coefh sqrt(2) dp
+  EXPECT_NEAR(read_case(j).h_over_dp, std::sqrt(2.0), 1e-12);
+  j["smoothing"] = {{"h_over_dp", 1.5}};
+  EXPECT_NEAR(read_case(j).solver.interaction.h, 0.03, 1e-15);
+  j["smoothing"] = {{"h", 0.05}};
+  EXPECT_NEAR(read_case(j).h_over_dp, 2.5, 1e-12);
+  j["smoothing"] = {{"h", 0.05}, {"coefh", 1.0}};
+  EXPECT_NE(error_of(j).find("case.smoothing.h: give exactly one"), std::string::npos) << error_of(j);
+  j["smoothing"] = {{"h_over_dp", 9}};
+  EXPECT_NE(error_of(j).find("case.smoothing: h/dp"), std::string::npos) << error_of(j);
+}
+
+TEST(CaseFile, MistakesNameTheirKey) {
+  const auto expect = [](nlohmann::json j, const std::string& needle) {
+    const std::string e = error_of(j);
+    EXPECT_NE(e.find(needle), std::string::npos) << "got: " << e;
+  };
+  auto j = minimal();
+  j["tim"] = 1;
+  expect(j, "case.tim: unknown key");
+  j = minimal();
+  j.erase("dp");
+  expect(j, "case.dp");
+  j = minimal();
+  j["dp"] = -1;
+  expect(j, "case.dp: expected a positive number");
+  j = minimal();
+  j["dimension"] = 3;
+  expect(j, "case.dimension: only 2-D");
+  j = minimal();
+  j["time"]["scheme"] = "rk4";
+  expect(j, "case.time.scheme: unknown value \"rk4\" (expected one of symplectic, verlet)");
+  j = minimal();
+  j["time"]["cfl"] = 3;
+  expect(j, "case.time.cfl");
+  j = minimal();
+  j["physics"] = {{"c0", 10}, {"coefsound", 20}};
+  expect(j, "case.physics.c0: give c0 or coefsound");
+  j = minimal();
+  j["physics"] = {{"delta_sph_form", "fourtakis"}};
+  expect(j, "case.physics.delta_sph_form: unknown value");
+  j = minimal();
+  j["geometry"]["fluid"][0]["shape"] = "circle";
+  expect(j, "case.geometry.fluid[0].shape: unknown shape \"circle\"");
+  j = minimal();
+  j["geometry"]["walls"][0]["layers"] = 0.5;
+  expect(j, "case.geometry.walls[0].layers: expected an integer");
+  j = minimal();
+  j["geometry"]["walls"][0]["lower"] = {0, "x"};
+  expect(j, "case.geometry.walls[0].lower");
+  j = minimal();
+  j["geometry"]["fluid"] = nlohmann::json::array();
+  expect(j, "case.geometry.fluid: expected at least one fluid region");
+  j = minimal();
+  j["gauges"] = {{{"name", "a"}, {"type", "front"}}, {{"name", "a"}, {"type", "front"}}};
+  expect(j, "case.gauges[1].name: \"a\" gives the column \"a\", which is used twice");
+  j = minimal();
+  j["gauges"] = {{{"name", "v"}, {"type", "velocity"}, {"at", {0.1, 0.1}}},
+                 {{"name", "v_u"}, {"type", "front"}}};
+  expect(j, "case.gauges[1].name: \"v_u\" gives the column \"v_u\"");
+  j = minimal();
+  j["gauges"] = {{{"name", "t"}, {"type", "front"}}};
+  expect(j, "case.gauges[0].name: \"t\"");
+  j = minimal();
+  j["geometry"]["fluid"][0]["upper"] = {1, 0};
+  expect(j, "case.geometry.fluid[0].upper: expected upper > lower");
+  j = minimal();
+  j["gauges"] = {{{"name", "a,b"}, {"type", "front"}}};
+  expect(j, "case.gauges[0].name");
+  j = minimal();
+  j["gauges"] = {{{"name", "p"}, {"type", "pressure"}, {"x", 1}}};
+  expect(j, "case.gauges[0].x: unknown key");
+  j = minimal();
+  j["domain"] = {{"lower", {0, 0}}, {"upper", {-1, 1}}};
+  expect(j, "case.domain.upper");
+  j = minimal();
+  j["physics"] = {{"c0", 2.0}};  // far under 10 x sqrt(2 g 0.5) = 31 m/s: a warning, not an error
+  EXPECT_EQ(read_case(j).warnings.size(), 1u);
+}
+
+TEST(CaseFile, FileErrorsGiveThePathAndPosition) {
+  EXPECT_THROW(load_case("/nonexistent/case.json"), InputError);
+  const std::string path = testing::TempDir() + "bad_case.json";
+  {
+    std::ofstream f(path);
+    f << "{\n  \"dp\": 0.01,\n  \"time\": {\"t_end\": }\n}\n";
+  }
+  try {
+    load_case(path);
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path + ": not valid JSON"), std::string::npos) << m;
+    EXPECT_NE(m.find("line 3"), std::string::npos) << m;
+  }
+  std::remove(path.c_str());
+}
+
+TEST(CaseFile, TheShippedDamBreakCaseReads) {
+  const CaseSpec c = load_case(WAVEBROKER_ROOT_DIR "/examples/dambreak_2d/case.json");
+  EXPECT_NEAR(c.h_over_dp, std::sqrt(2.0), 1e-12);
+  EXPECT_DOUBLE_EQ(c.geometry.dp, 0.01);
+  EXPECT_EQ(c.solver.scheme, SolverConfig<2>::Scheme::verlet);
+  EXPECT_EQ(c.solver.interaction.delta_sph.form, DeltaSph::Form::fourtakas);
+  // c0 = 20 sqrt(g 2 m) = 88.6 m/s (DualSPHysics logged 88.37 for this case).
+  EXPECT_NEAR(c.solver.interaction.eos.c0, 88.59, 0.01);
+  ASSERT_FALSE(c.gauges.empty());
+  EXPECT_EQ(c.gauges[0].kind, GaugeSpec::Kind::front);
+}
+
+}  // namespace
+}  // namespace wavebroker::sph
