@@ -81,6 +81,30 @@ BoundaryLine line_from(const json& j, const std::string& path) {
   return {f.number("x"), f.numbers("z", kMaxArray)};
 }
 
+json absorption_json(const AbsorptionSettings& a) {
+  json j = {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time}};
+  if (a.start_time) j["start_time"] = *a.start_time;
+  return j;
+}
+
+bool boolean_or(const JsonFields& f, const json& obj, const char* key, bool fallback) {
+  if (!f.has(key)) return fallback;
+  const json& v = obj.at(key);
+  if (!v.is_boolean()) f.fail(key, "expected true or false");
+  return v.get<bool>();
+}
+
+AbsorptionSettings absorption_from(const json& j, const std::string& path) {
+  JsonFields f(j, path);
+  f.only({"inlet", "outlet", "filter_time", "start_time"});
+  AbsorptionSettings a;
+  a.inlet = boolean_or(f, j, "inlet", true);
+  a.outlet = boolean_or(f, j, "outlet", true);
+  a.filter_time = f.number_or("filter_time", 0.0);
+  if (f.has("start_time")) a.start_time = f.number("start_time");
+  return a;
+}
+
 json values_json(const BoundaryValues& v) {
   return {{"t", v.t}, {"eta_in", v.eta_in}, {"u_in", v.u_in}, {"u_out", v.u_out},
           {"eta_target", v.eta_target}};
@@ -131,6 +155,7 @@ Bytes encode(const Hello& m) {
                 {"outlet", line_json(s.outlet)},
                 {"gauge_x", s.gauge_x},
                 {"two_way_x", s.two_way_x}};
+  if (s.absorption) scene["absorption"] = absorption_json(*s.absorption);
   json j = {{"protocol_version", m.protocol_version},
             {"client_name", m.client_name},
             {"scene", scene}};
@@ -148,7 +173,8 @@ Hello decode_hello(ByteSpan payload) {
     m.client_name = f.string("client_name");
     if (m.client_name.size() > 256) f.fail("client_name", "longer than 256 characters");
     JsonFields s(f.object("scene"), "hello.scene");
-    s.only({"g", "depth", "dp", "dt_coupling", "t_start", "inlet", "outlet", "gauge_x", "two_way_x"});
+    s.only({"g", "depth", "dp", "dt_coupling", "t_start", "inlet", "outlet", "gauge_x", "two_way_x",
+            "absorption"});
     m.scene.g = s.number_or("g", 9.81);
     m.scene.depth = s.number("depth");
     m.scene.dp = s.number("dp");
@@ -158,6 +184,9 @@ Hello decode_hello(ByteSpan payload) {
     m.scene.outlet = line_from(s.object("outlet"), "hello.scene.outlet");
     m.scene.gauge_x = s.numbers_or_empty("gauge_x", kMaxArray);
     m.scene.two_way_x = s.numbers_or_empty("two_way_x", kMaxArray);
+    if (s.has("absorption")) {
+      m.scene.absorption = absorption_from(s.object("absorption"), "hello.scene.absorption");
+    }
     if (f.has("source")) {
       m.source = f.any("source");
       if (!m.source.is_object()) f.fail("source", "expected a wave-source spec object");
@@ -371,6 +400,27 @@ void check_positions(const std::vector<double>& xs, const char* name) {
   }
 }
 
+// Absorption needs its gauges (WG_in = gauge_x[0], WG_out = gauge_x[1]) and sane times.
+void check_absorption(const AbsorptionSettings& a, std::size_t n_gauge) {
+  const std::string key = "hello.scene.absorption.";
+  if (!std::isfinite(a.filter_time) || a.filter_time < 0.0) {
+    throw ProtocolError(ErrorCode::bad_scene, key + "filter_time = " + std::to_string(a.filter_time) +
+                                                  " s must be finite and >= 0 (0: no filter)");
+  }
+  if (a.start_time && !std::isfinite(*a.start_time)) {
+    throw ProtocolError(ErrorCode::bad_scene, key + "start_time is not finite");
+  }
+  if (a.inlet && n_gauge < 1) {
+    throw ProtocolError(ErrorCode::bad_scene, key + "inlet needs the inlet gauge WG_in = "
+                                                    "hello.scene.gauge_x[0], but gauge_x is empty");
+  }
+  if (a.outlet && n_gauge < 2) {
+    throw ProtocolError(ErrorCode::bad_scene,
+                        key + "outlet needs the outlet gauge WG_out = hello.scene.gauge_x[1], but "
+                              "gauge_x has " + std::to_string(n_gauge) + " entries");
+  }
+}
+
 }  // namespace
 
 void validate_scene(const Scene& s) {
@@ -388,6 +438,7 @@ void validate_scene(const Scene& s) {
   check_line(s.outlet, s.depth, "outlet");
   check_positions(s.gauge_x, "gauge_x");
   check_positions(s.two_way_x, "two_way_x");
+  if (s.absorption) check_absorption(*s.absorption, s.gauge_x.size());
 }
 
 }  // namespace wavebroker::protocol

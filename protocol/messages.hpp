@@ -10,6 +10,7 @@
 //   C: bye             -> B: bye, close     (B may also send bye on shutdown, or error)
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,15 @@ struct BoundaryLine {
   std::vector<double> z;   ///< [m] buffer-particle levels, up from still water level
 };
 
+/// hello.scene.absorption: active absorption at the open boundaries (paper eqs. 15-16), done by
+/// the broker from the measured gauges WG_in = gauge_x[0] and WG_out = gauge_x[1].
+struct AbsorptionSettings {
+  bool inlet = true;                  ///< correct u_in (eq. 15); needs gauge_x[0]
+  bool outlet = true;                 ///< correct u_out (eq. 16); needs gauge_x[1]
+  double filter_time = 0.0;           ///< [s] first-order low-pass time constant; 0: no filter
+  std::optional<double> start_time;   ///< [s] no correction before; absent: while the source ramps
+};
+
 /// What the SPH client tells the broker about its domain in the hello.
 struct Scene {
   double g = 9.81;              ///< [m/s^2] gravity
@@ -36,6 +46,7 @@ struct Scene {
   BoundaryLine outlet;          ///< outlet buffer levels (u imposed)
   std::vector<double> gauge_x;  ///< [m] wave gauges; [0] = WG_in, [1] = WG_out by convention
   std::vector<double> two_way_x;  ///< [m] positions where the client sends η_SPH (two-way)
+  std::optional<AbsorptionSettings> absorption;  ///< absent: no absorption (u as the source gives it)
 };
 
 struct Hello {

@@ -20,7 +20,7 @@ out=docs/benchmarks.md
   echo
   echo "## SPH dam break against DualSPHysics"
   echo
-  build/bench/bench_dambreak 60
+  build/bench/bench_dambreak 300
   echo
   echo "## SPH neighbour search (20,000-particle 2D lattice, dp = 0.01 m, radius 2h, one thread)"
   echo

@@ -64,7 +64,7 @@ def main():
         dp = float(meta.get("dp", "0.01"))
         T = [float(r["t"]) * math.sqrt(2 * G / A) for r in rows]
         Z = [(float(r["front"]) + dp / 2) / A for r in rows]
-        p1 = [float(r["p_wall_0.1"]) / (1000 * G * 2.0) for r in rows]
+        p1 = [float(r["p_wall_0.1"]) / (1000 * G * 2.0) for r in rows]  # NaN before the water arrives
         ax1.plot(T, Z, label=label or run_dir)
         ax2.plot([float(r["t"]) * math.sqrt(G / 2.0) for r in rows], p1, label=label or run_dir)
         zs = [interp(T, Z, t) for t, _ in KO[1:]]
@@ -75,16 +75,29 @@ def main():
                      f"{meta.get('wall', '?')} | " + " | ".join(f"{z:.3f}" for z in zs) +
                      f" | {rms:.3f} | {mx:.3f} |")
     lines.append(ref)
+    for spec in runs:  # first impact on the downstream wall, and the peak pressure there
+        run_dir, _, label = spec.partition(":")
+        rows, _ = read(run_dir)
+        pts = [(float(r["t"]), float(r["p_wall_0.1"])) for r in rows if r["p_wall_0.1"] != "nan"]
+        if pts:
+            t0 = pts[0][0]
+            tp, pp = max(pts, key=lambda q: q[1])
+            lines.append(f"\n{label or run_dir}: water reaches the wall gauge (x = 3.98 m, z = 0.1 m) at "
+                         f"t sqrt(g/H) = {t0 * math.sqrt(G / 2.0):.3f}; peak p/(rho g H) = "
+                         f"{pp / (1000 * G * 2.0):.2f} at t sqrt(g/H) = {tp * math.sqrt(G / 2.0):.3f}")
     ax1.set_xlim(0, 3.3)
     ax1.set_ylim(0.9, 4.5)
     ax1.set_xlabel("T = t sqrt(2g/a)")
     ax1.set_ylabel("Z = x_front / a")
+    ax1.axhline(4.0, color="0.5", lw=0.8, ls=":")
+    ax1.text(0.1, 4.05, "downstream wall (x = 4a)", fontsize=8, color="0.4")
     ax1.set_title("Surge front, a = 1 m, column 2a high")
     ax1.legend(fontsize=8)
     ax1.grid(alpha=0.3)
     ax2.set_xlabel("t sqrt(g/H)")
     ax2.set_ylabel("p / (rho g H) at the downstream wall, z = 0.1 m")
-    ax2.set_title("Pressure at the downstream wall (x = 3.98 m)")
+    ax2.set_title("Downstream wall, x = 3.98 m (no measurement for this geometry)", fontsize=10)
+    ax2.set_xlim(1.2, 4.5)
     ax2.legend(fontsize=8)
     ax2.grid(alpha=0.3)
     fig.tight_layout()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Dam-break validation (issue: SPH core): runs examples/dambreak_2d/case.json at the given dp
-# values (default 0.02 and 0.01 m) to T = t sqrt(2g/a) = 3.3, then plots the surge front against
+# values (default 0.02 and 0.01 m) to t = 2 s (T = t sqrt(2g/a) = 8.9), then plots the surge front against
 # Koshizuka & Oka / Martin & Moyce and the downstream-wall pressure:
 #   docs/validation/dambreak.png, docs/validation/dambreak_table.md
 # Usage: scripts/validate_dambreak.sh [DP ...]      (dp = 0.01 m takes minutes on 2 cores)
@@ -18,7 +18,7 @@ for dp in "${dps[@]}"; do
   rm -rf "$out"
   start=$(date +%s.%N)
   ./build/sph_client/sph_client --case examples/dambreak_2d/case.json --case-dp "$dp" \
-      --t-end 0.75 --out "$out" > "$out.log" 2>&1 || { tail -5 "$out.log"; exit 1; }
+      --out "$out" > "$out.log" 2>&1 || { tail -5 "$out.log"; exit 1; }
   grep -E "case |done:" "$out.log" || true
   end=$(date +%s.%N)
   steps=$(tail -1 "$out/diagnostics.csv" | cut -d, -f2 | cut -d. -f1)

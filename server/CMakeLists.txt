@@ -1,5 +1,7 @@
 # server: the broker library (sessions, recording) and the wavebroker executable.
 add_library(wb_server STATIC
+  accuracy_monitor.cpp
+  active_absorption.cpp
   boundary_sampler.cpp
   recorder.cpp
   session_logic.cpp

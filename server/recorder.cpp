@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <utility>
 
 #include "common/input_error.hpp"
 #include "protocol/frame.hpp"
@@ -104,6 +105,53 @@ template class RecordColumn<std::uint32_t>;
 
 // ---- SessionRecord -----------------------------------------------------------------------
 
+/// The checks group: one row per accuracy-check window.
+struct SessionRecord::Checks {
+  H5::Group group;
+  RecordColumn<double> t_begin, t_end, reflection_in;
+  RecordColumn<std::uint64_t> samples, non_finite;
+  RecordColumn<double> rms_error, max_error, mean_error, rms_target, H_measured, H_target, k_d;
+  std::vector<std::uint64_t> row_u;
+  std::vector<double> row_d;
+
+  Checks(H5::Group& parent, std::size_t n)
+      : group(parent.createGroup("checks")),
+        t_begin(group, "t_begin", 0), t_end(group, "t_end", 0), reflection_in(group, "reflection_in", 0),
+        samples(group, "samples", n), non_finite(group, "non_finite", n),
+        rms_error(group, "rms_error", n), max_error(group, "max_error", n),
+        mean_error(group, "mean_error", n), rms_target(group, "rms_target", n),
+        H_measured(group, "H_measured", n), H_target(group, "H_target", n), k_d(group, "k_d", n) {}
+
+  template <class T, class Field>
+  void push(RecordColumn<T>& column, const CheckWindow& w, Field field, std::vector<T>& row) {
+    row.clear();
+    for (const GaugeCheck& g : w.gauges) row.push_back(static_cast<T>(g.*field));
+    column.push(row);
+  }
+  void add(const CheckWindow& w) {
+    t_begin.push(w.t_begin);
+    t_end.push(w.t_end);
+    reflection_in.push(w.reflection_in);
+    push(samples, w, &GaugeCheck::samples, row_u);
+    push(non_finite, w, &GaugeCheck::non_finite, row_u);
+    push(rms_error, w, &GaugeCheck::rms_error, row_d);
+    push(max_error, w, &GaugeCheck::max_error, row_d);
+    push(mean_error, w, &GaugeCheck::mean_error, row_d);
+    push(rms_target, w, &GaugeCheck::rms_target, row_d);
+    push(H_measured, w, &GaugeCheck::H_measured, row_d);
+    push(H_target, w, &GaugeCheck::H_target, row_d);
+    push(k_d, w, &GaugeCheck::k_d, row_d);
+  }
+  void write() {
+    for (auto* c : {&t_begin, &t_end, &reflection_in, &rms_error, &max_error, &mean_error,
+                    &rms_target, &H_measured, &H_target, &k_d}) {
+      c->write();
+    }
+    samples.write();
+    non_finite.write();
+  }
+};
+
 SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
                              const protocol::Hello& hello, const nlohmann::json& source)
     : group_(file.createGroup(group_name(session_id))),
@@ -146,8 +194,34 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
   events_ = group_.createDataSet("events", str, H5::DataSpace(1, dims, max_dims), props);
 }
 
+SessionRecord::~SessionRecord() = default;
+
+void SessionRecord::open_absorption(const nlohmann::json& settings) {
+  h5("adding the absorption columns", [&] {
+    string_attribute(group_, "absorption", settings.dump());
+    du_in_ = std::make_unique<RecordColumn<double>>(group_, "du_in", 0);
+    du_out_ = std::make_unique<RecordColumn<double>>(group_, "du_out", 0);
+  });
+}
+
+void SessionRecord::open_checks(double window, double h) {
+  h5("adding the checks group", [&] {
+    checks_ = std::make_unique<Checks>(group_, n_gauge_);
+    for (const auto& [name, value] : {std::pair<const char*, double>{"window", window}, {"h", h}}) {
+      H5::Attribute a = checks_->group.createAttribute(name, H5::PredType::NATIVE_DOUBLE,
+                                                       H5::DataSpace(H5S_SCALAR));
+      a.write(H5::PredType::NATIVE_DOUBLE, &value);
+    }
+  });
+}
+
+void SessionRecord::add_check(const CheckWindow& window) {
+  if (checks_) checks_->add(window);
+}
+
 void SessionRecord::add_step(const protocol::StepRequest& request,
-                             const protocol::StepReply& reply, double wall_time) {
+                             const protocol::StepReply& reply, double wall_time, double du_in,
+                             double du_out) {
   step_.push(request.step);
   flags_.push(reply.flags);
   t_.push(request.t);
@@ -160,6 +234,8 @@ void SessionRecord::add_step(const protocol::StepRequest& request,
   if (eta_two_way_) eta_two_way_->push(request.eta_two_way);
   if (u_in_) u_in_->push(reply.values.u_in);
   if (u_out_) u_out_->push(reply.values.u_out);
+  if (du_in_) du_in_->push(du_in);
+  if (du_out_) du_out_->push(du_out);
   ++pending_rows_;
 }
 
@@ -178,9 +254,10 @@ void SessionRecord::write() {
   wall_time_.write();
   eta_in_.write();
   for (auto* c : {eta_gauge_.get(), eta_target_.get(), eta_two_way_.get(), u_in_.get(),
-                  u_out_.get()}) {
+                  u_out_.get(), du_in_.get(), du_out_.get()}) {
     if (c) c->write();
   }
+  if (checks_) checks_->write();
   pending_rows_ = 0;
   if (pending_events_.empty()) return;
   std::vector<const char*> ptrs;

@@ -6,6 +6,12 @@
 //     step [u64], t, dt, t_end [s], flags [u32], wall_time [s since session start]   N rows
 //     eta_gauge, eta_two_way, eta_target [m], u_in, u_out [m/s], eta_in [m]          N x n rows
 //     events                                        variable-length strings ("t=1.2 swap ...")
+//     du_in, du_out [m/s]                           N rows, only with active absorption: the
+//                                                   correction added to every u_in / u_out level
+//     checks/   attributes: window [s], h [m]       one row per accuracy-check window (gauges only)
+//       t_begin, t_end [s], reflection_in [-]                                         M rows
+//       samples, non_finite [u64], rms_error, max_error, mean_error, rms_target,
+//       H_measured, H_target [m], k_d [-]                                             M x n_gauge
 //
 // Rows are buffered in memory and written in batches by flush(), which ends with H5Fflush; between
 // flushes no HDF5 call touches the file, so a broker killed at any moment leaves a readable file
@@ -23,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "protocol/messages.hpp"
+#include "server/accuracy_monitor.hpp"
 
 namespace wavebroker::server {
 
@@ -55,9 +62,17 @@ class SessionRecord {
  public:
   SessionRecord(H5::H5File& file, std::uint64_t session_id, const protocol::Hello& hello,
                 const nlohmann::json& source);
+  ~SessionRecord();
 
+  /// Adds the du_in/du_out columns (and an "absorption" attribute holding `settings`).
+  void open_absorption(const nlohmann::json& settings);
+  /// Adds the checks group; window [s] and h [m] become its attributes.
+  void open_checks(double window, double h);
+
+  /// du_in, du_out [m/s]: the absorption correction in the reply (recorded after open_absorption).
   void add_step(const protocol::StepRequest& request, const protocol::StepReply& reply,
-                double wall_time);
+                double wall_time, double du_in = 0.0, double du_out = 0.0);
+  void add_check(const CheckWindow& window);  ///< after open_checks
   void add_event(double t, const std::string& text);
   std::size_t pending_rows() const { return pending_rows_; }
   void write();
@@ -69,6 +84,9 @@ class SessionRecord {
   RecordColumn<std::uint32_t> flags_;
   RecordColumn<double> t_, dt_, t_end_, wall_time_, eta_in_;
   std::unique_ptr<RecordColumn<double>> eta_gauge_, eta_two_way_, eta_target_, u_in_, u_out_;
+  std::unique_ptr<RecordColumn<double>> du_in_, du_out_;
+  struct Checks;
+  std::unique_ptr<Checks> checks_;
   std::vector<std::string> pending_events_;
   hsize_t events_written_ = 0;
   H5::DataSet events_;

@@ -5,6 +5,8 @@
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
 #include "common/log.hpp"
+#include "server/accuracy_monitor.hpp"
+#include "server/active_absorption.hpp"
 #include "server/boundary_sampler.hpp"
 #include "server/recorder.hpp"
 #include "wave_sources/source_factory.hpp"
@@ -46,6 +48,23 @@ nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint6
   for (const auto& w : warnings) logger("session")->warn("session {}: source: {}", id, w);
   if (!warnings.empty()) d["warnings"] = warnings;
   return d;
+}
+
+nlohmann::json absorption_json(const protocol::AbsorptionSettings& a) {
+  return {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time},
+          {"start_time", a.start_time ? nlohmann::json(*a.start_time) : nlohmann::json("after ramp")}};
+}
+
+// With absorption a NaN gauge reading means "no water at the gauge" and is let through (the
+// correction skips it); infinity is never a reading.
+void require_no_infinity(const std::vector<double>& values, const char* what) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::isinf(values[i])) {
+      throw ProtocolError(protocol::ErrorCode::non_finite,
+                          std::string(what) + "[" + std::to_string(i) + "] is " + str(values[i]) +
+                              " (NaN marks a missing reading; infinity is not allowed)");
+    }
+  }
 }
 
 }  // namespace
@@ -108,6 +127,13 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
                     std::to_string(protocol::kProtocolVersion) + ")");
   }
   protocol::validate_scene(hello_.scene);
+  if (!hello_.scene.absorption && config_.default_absorption) {
+    // The broker's default: boundaries whose gauge the scene lacks are left uncorrected.
+    protocol::AbsorptionSettings a = *config_.default_absorption;
+    a.inlet = a.inlet && !hello_.scene.gauge_x.empty();
+    a.outlet = a.outlet && hello_.scene.gauge_x.size() >= 2;
+    if (a.inlet || a.outlet) hello_.scene.absorption = a;
+  }
   const nlohmann::json& spec = hello_.source.is_null() ? config_.default_source : hello_.source;
   try {
     source_ = waves::make_source(spec, hello_.scene.depth, hello_.scene.g,
@@ -126,6 +152,8 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
   w.initial = sample_boundaries(*source_, hello_.scene, t_next_, clamped);
   require_finite_source(w.initial);
   if (config_.recorder) record_ = &config_.recorder->open_session(id_, hello_, w.source);
+  eta_target_now_ = w.initial.eta_target;
+  start_absorption_and_checks(w.source);
   state_ = State::ready;
   logger("session")->info("session {}: hello from \"{}\": d = {} m, dp = {} m, dt_c = {} s, "
                           "{} inlet / {} outlet levels, {} gauges, {} two-way samples; source {}",
@@ -134,6 +162,43 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
                           hello_.scene.outlet.z.size(), hello_.scene.gauge_x.size(),
                           hello_.scene.two_way_x.size(), w.source.dump());
   return {{protocol::frame(w)}, After::keep_open};
+}
+
+void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_description) {
+  const protocol::Scene& s = hello_.scene;
+  if (s.absorption) {
+    const int direction = s.outlet.x >= s.inlet.x ? +1 : -1;
+    absorption_ = std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction);
+    const nlohmann::json a = absorption_json(*s.absorption);
+    if (record_) record_->open_absorption(a);
+    logger("session")->info("session {}: active absorption (eqs. 15-16) {}, sqrt(g/d) = {:.4g} 1/s",
+                            id_, a.dump(), absorption_->celerity());
+  }
+  if (!s.gauge_x.empty()) {
+    double window = config_.check_window;
+    if (!(window > 0.0)) {
+      const auto& d = source_description;
+      window = d.contains("T") && d["T"].is_number()     ? d["T"].get<double>()
+               : d.contains("Tp") && d["Tp"].is_number() ? d["Tp"].get<double>()
+                                                         : 1.0;
+    }
+    checks_ = std::make_unique<AccuracyMonitor>(s.gauge_x.size(), window,
+                                                config_.check_h_over_dp * s.dp);
+    if (record_) record_->open_checks(window, checks_->h());
+  }
+}
+
+void SessionLogic::report_checks() {
+  const CheckWindow& w = checks_->last();
+  if (record_) record_->add_check(w);
+  const auto warnings = check_warnings(w);
+  if (warnings.empty()) {
+    logger("checks")->info("session {}: {}", id_, check_summary(w));
+    return;
+  }
+  std::string text;
+  for (const auto& x : warnings) text += (text.empty() ? "" : "; ") + x;
+  logger("checks")->warn("session {}: {} -- {}", id_, text, check_summary(w));
 }
 
 void SessionLogic::advance_source(double t) {
@@ -174,7 +239,11 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
                     std::to_string(hello_.scene.gauge_x.size()) + " and " +
                     std::to_string(hello_.scene.two_way_x.size()));
   }
-  protocol::require_finite(req.eta_gauge, "step_request.eta_gauge");
+  if (absorption_) {
+    require_no_infinity(req.eta_gauge, "step_request.eta_gauge");
+  } else {
+    protocol::require_finite(req.eta_gauge, "step_request.eta_gauge");
+  }
   protocol::require_finite(req.eta_two_way, "step_request.eta_two_way");
 
   const double t_end = req.t + req.dt;
@@ -188,10 +257,22 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   if (clamped) reply.flags |= protocol::step_flag_clamped;
   require_finite_source(reply.values);
 
+  // eta_gauge is measured at t, eta_target_now_ is the source at t: the error of eqs. 15-16 is
+  // taken at one instant and corrects u(t + dt), one coupling step later.
+  ActiveAbsorption::Correction correction;
+  if (absorption_) {
+    correction = absorption_->correct(req.t, req.dt, req.eta_gauge, eta_target_now_,
+                                      (reply.flags & protocol::step_flag_ramp) != 0,
+                                      reply.values.u_in, reply.values.u_out);
+    if (correction.applied) reply.flags |= protocol::step_flag_absorption;
+  }
+  if (checks_ && checks_->add(req.t, req.eta_gauge, eta_target_now_)) report_checks();
+  eta_target_now_.assign(reply.values.eta_target.begin(), reply.values.eta_target.end());
+
   if (record_) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-    record_->add_step(req, reply, wall);
+    record_->add_step(req, reply, wall, correction.du_in, correction.du_out);
   }
   ++next_step_;
   t_next_ = t_end;
@@ -247,13 +328,19 @@ nlohmann::json SessionLogic::summary() const {
 }
 
 nlohmann::json SessionLogic::status() const {
-  return {{"command", "status"},
-          {"ok", true},
-          {"session_id", id_},
-          {"step", next_step_},
-          {"t", t_next_},
-          {"source", source_->describe()},
-          {"sessions", config_.live_sessions ? config_.live_sessions() : 1}};
+  nlohmann::json reply = {{"command", "status"},
+                          {"ok", true},
+                          {"session_id", id_},
+                          {"step", next_step_},
+                          {"t", t_next_},
+                          {"source", source_->describe()},
+                          {"sessions", config_.live_sessions ? config_.live_sessions() : 1}};
+  if (absorption_) {
+    reply["absorption"] = absorption_json(absorption_->settings());
+    reply["absorption"]["corrected_steps"] = absorption_->corrected_steps();
+    reply["absorption"]["skipped_non_finite"] = absorption_->skipped_non_finite();
+  }
+  return reply;
 }
 
 nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
@@ -340,6 +427,19 @@ Outcome SessionLogic::on_shutdown() {
 void SessionLogic::finish(const std::string& why) {
   if (state_ == State::closed) return;
   state_ = State::closed;
+  try {
+    if (checks_ && checks_->finish()) report_checks();
+    if (absorption_) {
+      const std::string text = "absorption: " + std::to_string(absorption_->corrected_steps()) +
+                               " steps corrected, " +
+                               std::to_string(absorption_->skipped_non_finite()) +
+                               " gauge readings skipped (not finite)";
+      logger("session")->info("session {}: {}", id_, text);
+      if (record_) record_->add_event(t_next_, text);
+    }
+  } catch (const std::exception& e) {
+    logger("record")->error("session {}: could not write its last checks: {}", id_, e.what());
+  }
   if (record_) {
     record_ = nullptr;
     try {

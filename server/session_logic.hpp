@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ namespace wavebroker::server {
 
 class Recorder;
 class SessionRecord;
+class ActiveAbsorption;
+class AccuracyMonitor;
 
 struct SessionConfig {
   std::string broker_name = "wavebroker";
@@ -34,6 +37,11 @@ struct SessionConfig {
   /// Control addressed to the broker or to another session (body has "session": N, or a
   /// status from a connection without hello); returns the reply body. Empty: not available.
   std::function<nlohmann::json(const nlohmann::json& body)> broker_control;
+  /// Active absorption for sessions whose hello.scene has no "absorption" (wavebroker
+  /// --absorption); boundaries without their gauge are left uncorrected. Empty: none.
+  std::optional<protocol::AbsorptionSettings> default_absorption;
+  double check_window = 0.0;     ///< [s] accuracy-check window; 0: the source's period T (else 1 s)
+  double check_h_over_dp = 2.0;  ///< the checks compare errors with h = check_h_over_dp * dp
 };
 
 enum class After { keep_open, close, shutdown_broker };
@@ -86,6 +94,8 @@ class SessionLogic {
   nlohmann::json swap_source(const nlohmann::json& body);
   nlohmann::json status() const;
   void advance_source(double t);
+  void start_absorption_and_checks(const nlohmann::json& source_description);
+  void report_checks();
 
   std::uint64_t id_;
   SessionConfig config_;
@@ -94,6 +104,9 @@ class SessionLogic {
   waves::WaveSourcePtr source_;
   waves::CrossFade* fade_ = nullptr;  ///< source_ while a swap is cross-faded
   SessionRecord* record_ = nullptr;
+  std::unique_ptr<ActiveAbsorption> absorption_;  ///< null: u is served as the source gives it
+  std::unique_ptr<AccuracyMonitor> checks_;       ///< null: no gauges to check
+  std::vector<double> eta_target_now_;  ///< [m] the source at the gauges at t_next_ (eta_AWAS)
   std::uint64_t next_step_ = 0;
   double t_next_ = 0.0;  ///< [s] the t the next step request must carry
   std::chrono::steady_clock::time_point started_;

@@ -14,11 +14,15 @@ add_library(wb_sph_client STATIC
   sph/wall_correction.cpp
   sph/solver.cpp
   sph/gauges.cpp
+  sph/boundary_values.cpp
+  sph/buffer_zone.cpp
+  sph/open_boundary.cpp
   case/geometry.cpp
   case/case_file.cpp
   case/vtk_writer.cpp
   case/table_output.cpp
   case/case_run.cpp
+  case/coupled_boundaries.cpp
 )
 target_include_directories(wb_sph_client PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(wb_sph_client PUBLIC wb_protocol wb_common spdlog::spdlog Eigen3::Eigen

@@ -1,9 +1,10 @@
 // sph_client: the SPH side of a coupled run.
-//   sph_client --case FILE.json --out DIR   runs a case file stand-alone (no broker): the SPH
-//                                           solver, gauges, diagnostics, VTK (case/case_run.hpp)
-//   sph_client [--host ... --steps ...]     runs the protocol stand-in against a broker
-//                                           (stand_in.hpp); it measures nothing physical, until
-//                                           the open boundaries couple the solver to the broker.
+//   sph_client --case FILE.json --out DIR   runs a case file: the SPH solver, gauges, diagnostics,
+//                                           VTK (case/case_run.hpp); stand-alone, or coupled to
+//                                           the broker through open boundaries when the case has
+//                                           a "coupling" section (case/coupled_boundaries.hpp)
+//   sph_client [--host ... --steps ...]     without --case: the protocol stand-in (stand_in.hpp),
+//                                           which measures nothing physical.
 
 #include <csignal>
 
@@ -28,7 +29,9 @@ int main(int argc, char** argv) {
       "values echo the broker's targets (the coupled SPH run is a later version)."};
   std::string case_path, out_dir;
   double t_end_override = 0.0, dp_override = 0.0;
-  app.add_option("--case", case_path, "SPH case file (JSON) to run stand-alone")
+  app.add_option("--case", case_path,
+                 "SPH case file (JSON): runs it stand-alone, or coupled to the broker at --host "
+                 "--port when the case has a \"coupling\" section")
       ->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output folder of the stand-alone run (created)");
   app.add_option("--t-end", t_end_override, "override the case's time.t_end [s]")
@@ -70,6 +73,11 @@ int main(int argc, char** argv) {
         spec = sph::read_case(j, "case");
       } catch (const InputError& e) {
         throw InputError(case_path + ": " + e.what());
+      }
+      spec.coupling.client = opt.client;  // --host, --port, --timeout
+      if (!source_text.empty()) {
+        spec.coupling.source = nlohmann::json::parse(source_text, nullptr, false);
+        if (!spec.coupling.source.is_object()) throw InputError("--source: not a JSON object");
       }
       std::signal(SIGINT, on_signal);
       std::signal(SIGTERM, on_signal);

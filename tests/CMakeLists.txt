@@ -17,11 +17,13 @@ wb_test(test_wave_sources wave_sources/test_dispersion.cpp wave_sources/test_lin
 target_compile_definitions(test_wave_sources PRIVATE
   WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data")
 wb_test(test_sph sph/test_kernel_eos.cpp sph/test_cell_list.cpp sph/test_interaction.cpp
-  sph/test_integrators.cpp sph/test_hydrostatic_tank.cpp sph/test_wall_correction.cpp)
+  sph/test_integrators.cpp sph/test_hydrostatic_tank.cpp sph/test_wall_correction.cpp
+  sph/test_open_boundary.cpp)
 wb_test(test_sph_case sph_case/test_geometry.cpp sph_case/test_case_file.cpp
   sph_case/test_outputs.cpp sph_case/test_case_run.cpp)
 target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
-wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp)
+wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp
+        server/test_active_absorption.cpp server/test_accuracy_monitor.cpp server/test_session_absorption.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 target_compile_definitions(test_e2e PRIVATE
   WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"

@@ -147,7 +147,7 @@ GaugeSpec read_gauge(const nlohmann::json& j, const std::string& where) {
 CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
   const JsonFields f(j, where);
   f.only({"name", "dimension", "dp", "smoothing", "physics", "time", "geometry", "domain",
-          "gauges", "output", "stop_on_lost", "description"});
+          "gauges", "output", "stop_on_lost", "description", "coupling"});
   CaseSpec c;
   c.name = f.string_or("name", "case");
   if (f.has("dimension") && f.number("dimension") != 2.0) {
@@ -304,6 +304,49 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
                            "\" gives the column \"" + col + "\", which is used twice");
         }
       }
+    }
+  }
+
+  if (f.has("coupling")) {
+    const JsonFields k(f.object("coupling"), f.path("coupling"));
+    k.only({"depth", "z_bed", "inlet_x", "outlet_x", "layers", "gauge_offset_dp", "dt", "gauges_x",
+            "source", "absorption"});
+    auto& cp = c.coupling;
+    cp.enabled = true;
+    cp.depth = positive(k, "depth");
+    cp.z_bed = k.number_or("z_bed", 0.0);
+    cp.inlet_x = k.number("inlet_x");
+    cp.outlet_x = k.number("outlet_x");
+    if (!std::isfinite(cp.z_bed) || !std::isfinite(cp.inlet_x) || !(cp.outlet_x > cp.inlet_x)) {
+      k.fail("outlet_x", "expected finite inlet_x < outlet_x and z_bed");
+    }
+    if (k.has("layers")) {
+      const double L = k.number("layers");
+      if (!(L >= 1.0 && L <= 64.0 && L == std::floor(L))) k.fail("layers", "expected an integer 1-64");
+      cp.layers = static_cast<int>(L);
+    }
+    cp.gauge_offset_dp = positive_or(k, "gauge_offset_dp", 8.0);
+    cp.dt = positive(k, "dt");
+    cp.gauges_x = k.numbers_or_empty("gauges_x", 1000);
+    for (double x : cp.gauges_x) {
+      if (!std::isfinite(x)) k.fail("gauges_x", "expected finite positions");
+    }
+    if (k.has("source")) {
+      cp.source = k.any("source");
+      if (!cp.source.is_object()) k.fail("source", "expected a wave-source spec object");
+    }
+    if (k.has("absorption")) {
+      const JsonFields a(k.object("absorption"), k.path("absorption"));
+      a.only({"inlet", "outlet", "filter_time", "start_time"});
+      protocol::AbsorptionSettings s;
+      for (const char* key : {"inlet", "outlet"}) {
+        if (!a.has(key)) continue;
+        if (!a.any(key).is_boolean()) a.fail(key, "expected true or false");
+        (std::string(key) == "inlet" ? s.inlet : s.outlet) = a.any(key).get<bool>();
+      }
+      s.filter_time = non_negative_or(a, "filter_time", 0.0);
+      if (a.has("start_time")) s.start_time = a.number("start_time");
+      cp.absorption = s;
     }
   }
 

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sph_client/case/coupled_boundaries.hpp"
 #include "sph_client/case/geometry.hpp"
 #include "sph_client/sph/solver.hpp"
 
@@ -45,6 +46,7 @@ struct CaseSpec {
   double expected_velocity = 0.0;  ///< largest expected |v| [m/s] (given, or sqrt(2 g h_swl))
   std::vector<std::string> warnings;  ///< worth logging (c0 under 10 |v| expected, ...)
   bool stop_on_lost = false;       ///< stop the run when a particle leaves or goes bad
+  CouplingSpec coupling;           ///< "coupling": open boundaries fed by the broker
 };
 
 /// Reads and checks a case; `where` prefixes error paths (e.g. "case"). Throws InputError.

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "common/log.hpp"
+#include "sph_client/case/coupled_boundaries.hpp"
 #include "sph_client/case/table_output.hpp"
 #include "sph_client/case/vtk_writer.hpp"
 #include "sph_client/sph/gauges.hpp"
@@ -80,7 +81,7 @@ std::vector<double> gauge_row(const CaseSpec& spec, const Solver<2>& solver) {
 
 const std::vector<std::string> kDiagnosticColumns = {
     "t", "step", "dt", "kinetic", "potential", "elastic", "wall_elastic", "total", "fluid_mass",
-    "fluid_volume", "fluid", "left_domain", "bad_density"};
+    "fluid_volume", "fluid", "left_domain", "bad_density", "excluded", "excluded_mass"};
 
 std::vector<double> diagnostic_row(const CaseSpec& spec, const Solver<2>& solver, EnergyBudget& e) {
   e = energy_budget<2>(solver.particles(), spec.solver.interaction.eos, spec.solver.interaction.gravity);
@@ -89,7 +90,8 @@ std::vector<double> diagnostic_row(const CaseSpec& spec, const Solver<2>& solver
   return {solver.time(), static_cast<double>(solver.steps()), solver.last_dt(), e.kinetic,
           e.potential, e.elastic, e.wall_elastic, e.total(), e.mass, e.volume,
           static_cast<double>(fluid), static_cast<double>(solver.health().left_domain),
-          static_cast<double>(solver.health().bad_density)};
+          static_cast<double>(solver.health().bad_density),
+          static_cast<double>(solver.health().excluded), solver.excluded_mass()};
 }
 
 std::string clock_text(double seconds) {
@@ -105,7 +107,19 @@ std::string clock_text(double seconds) {
 RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic<bool>* stop) {
   const auto log = logger("sph");
   Geometry2 geo = fill_geometry(spec.geometry);
+  const CouplingSpec& cs = spec.coupling;
+  if (cs.enabled) {  // the domain box must hold both buffer zones
+    const double W = cs.layers * spec.geometry.dp;
+    geo.lower = geo.lower.cwiseMin(Vec<2>(cs.inlet_x - W, cs.z_bed));
+    geo.upper = geo.upper.cwiseMax(Vec<2>(cs.outlet_x + W, cs.z_bed + cs.depth));
+  }
   finish_case(spec, geo);
+  std::unique_ptr<CoupledBoundaries> coupling;
+  if (cs.enabled) {
+    coupling = std::make_unique<CoupledBoundaries>(cs, spec.solver, spec.geometry.dp, geo.particles);
+    log->info("open boundaries: {} inlet + outlet buffer particles ({} layers)",
+              geo.particles.size() - geo.fluid_count - geo.wall_count, cs.layers);
+  }
   for (const auto& w : spec.warnings) log->warn("{}", w);
   const auto& prm = spec.solver.interaction;
   log->info("case {}: {} fluid + {} wall particles (dropped: {} fluid points near walls, {} "
@@ -131,7 +145,11 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   }
   std::filesystem::create_directories(out_dir);
   Solver<2> solver(std::move(geo.particles), spec.solver);
-  TableOutput gauges(out_dir + "/gauges.csv", gauge_columns(spec));
+  std::vector<std::string> gauge_cols = gauge_columns(spec);
+  if (coupling) {
+    for (const auto& c : coupling->columns()) gauge_cols.push_back(c);
+  }
+  TableOutput gauges(out_dir + "/gauges.csv", gauge_cols);
   TableOutput diagnostics(out_dir + "/diagnostics.csv", kDiagnosticColumns);
   std::optional<VtkSeriesWriter> vtk;
   if (spec.output.vtk_every > 0.0) vtk.emplace(out_dir, "particles");
@@ -145,7 +163,11 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   std::size_t gauge_step = SIZE_MAX, diag_step = SIZE_MAX, vtk_step = SIZE_MAX;  // last written
   const auto record = [&] {
     if (gauge_due.due(solver.time())) {
-      gauges.append(gauge_row(spec, solver));
+      std::vector<double> row = gauge_row(spec, solver);
+      if (coupling) {
+        for (double v : coupling->values()) row.push_back(v);
+      }
+      gauges.append(row);
       gauge_step = solver.steps();
     }
     if (diag_due.due(solver.time())) {
@@ -172,6 +194,7 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
     diagnostic_row(spec, solver, e);
     sum.energy_start = e.total();
     sum.mass_start = e.mass;
+    if (coupling) coupling->connect(spec.name);
     record();
     while (solver.time() < spec.t_end) {
       if (stop && stop->load()) {
@@ -179,12 +202,18 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
         sum.stopped_early = true;
         break;
       }
-      solver.step();
+      if (coupling) {
+        coupling->advance(solver);
+      } else {
+        solver.step();
+      }
       record();
       const Health& h = solver.health();
-      if (h.left_domain > reported.left_domain || h.bad_density > reported.bad_density) {
-        log->warn("t = {:.4f} s: {} fluid particles out of the domain box, {} with a bad density "
-                  "(kept, not removed)", solver.time(), h.left_domain, h.bad_density);
+      if (h.left_domain > reported.left_domain || h.bad_density > reported.bad_density ||
+          h.excluded > reported.excluded) {
+        log->warn("t = {:.4f} s: {} fluid particles removed so far for leaving the domain box "
+                  "({:.4g} kg/m), {} with a bad density (kept), {} out of the box (kept)",
+                  solver.time(), h.excluded, solver.excluded_mass(), h.bad_density, h.left_domain);
         reported = h;
         if (spec.stop_on_lost) {
           sum.stopped_early = true;
@@ -208,6 +237,12 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
     }
   } catch (...) {
     log->error("run stopped by an error at t = {:.4f} s; writing what was recorded", solver.time());
+    if (coupling) {
+      try {
+        coupling->bye("error");
+      } catch (const std::exception&) {  // the connection may be what failed
+      }
+    }
     try {
       write_h5();
     } catch (const std::exception& h5_error) {  // keep the original error
@@ -216,11 +251,25 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
     throw;
   }
   // A final row and snapshot at the end time, unless the last step already wrote them.
-  if (gauge_step != solver.steps()) gauges.append(gauge_row(spec, solver));
+  if (gauge_step != solver.steps()) {
+    std::vector<double> row = gauge_row(spec, solver);
+    if (coupling) {
+      for (double v : coupling->values()) row.push_back(v);
+    }
+    gauges.append(row);
+  }
   if (diag_step != solver.steps()) diagnostics.append(diagnostic_row(spec, solver, e));
   if (vtk && vtk_step != solver.steps()) vtk->write<2>(solver.particles(), prm.eos, solver.time());
   e = energy_budget<2>(solver.particles(), prm.eos, prm.gravity);
   write_h5();
+  if (coupling) {
+    coupling->bye(sum.stopped_early ? "stopped" : "done");
+    const auto& c = coupling->zones().totals();
+    log->info("open boundaries: inflow {} ({:.4g} kg/m), outflow {} ({:.4g} kg/m), created {}, "
+              "removed {}, lost {}; {} coupling steps corrected by active absorption",
+              c.inflow, c.inflow_kg, c.outflow, c.outflow_kg, c.created, c.removed, c.lost,
+              coupling->absorbed_steps());
+  }
 
   sum.t_end = solver.time();
   sum.steps = solver.steps();
@@ -230,10 +279,11 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   sum.mass_end = e.mass;
   log->info("done: t = {:.4f} s in {} steps, {:.1f} s wall ({:.1f} steps/s, {:.2f} M "
             "particle-steps/s); energy {:.6g} -> {:.6g} J/m; worst health: {} out of the domain, "
-            "{} bad density; {} VTK snapshots; output in {}",
+            "{} bad density, {} removed for leaving the domain; {} VTK snapshots; output in {}",
             sum.t_end, sum.steps, sum.wall_seconds, static_cast<double>(sum.steps) / sum.wall_seconds,
             static_cast<double>(sum.steps * sum.particles) / sum.wall_seconds * 1e-6,
             sum.energy_start, sum.energy_end, sum.worst.left_domain, sum.worst.bad_density,
+            sum.worst.excluded,
             vtk ? vtk->snapshots() : 0, out_dir);
   return sum;
 }

@@ -10,6 +10,10 @@ namespace {
 
 bool moves(ParticleKind k) { return k == ParticleKind::fluid; }
 
+// Open-boundary buffer particles (open_boundary.hpp): advected by their own, imposed velocity;
+// velocity and density are set between steps, not integrated.
+bool advected(ParticleKind k) { return k == ParticleKind::inlet || k == ParticleKind::outlet; }
+
 [[maybe_unused]] bool valid_dt(double dt) { return dt > 0.0 && std::isfinite(dt); }
 
 // Evaluates the rates of P into r: resized, zeroed, filled by the functor.
@@ -83,13 +87,17 @@ double VerletIntegrator<D>::step(Particles<D>& P, const DtChooser<D>& choose_dt)
 
   for (std::size_t i = 0; i < n; ++i) {
     const double rho_n = P.rho[i];
-    P.rho[i] = verlet_update(rho_n, rho_prev_[i], rates_.drho[i], dt, euler);
-    rho_prev_[i] = rho_n;
     const Vec<D> v_n = P.vel[i];
-    if (moves(P.kind[i])) {
-      P.pos[i] = verlet_position(P.pos[i], v_n, rates_.acc[i], dt);
-      P.vel[i] = verlet_update(v_n, vel_prev_[i], rates_.acc[i], dt, euler);
+    if (advected(P.kind[i])) {
+      P.pos[i] += dt * v_n;
+    } else {
+      P.rho[i] = verlet_update(rho_n, rho_prev_[i], rates_.drho[i], dt, euler);
+      if (moves(P.kind[i])) {
+        P.pos[i] = verlet_position(P.pos[i], v_n, rates_.acc[i], dt);
+        P.vel[i] = verlet_update(v_n, vel_prev_[i], rates_.acc[i], dt, euler);
+      }
     }
+    rho_prev_[i] = rho_n;
     vel_prev_[i] = v_n;
   }
   steps_since_euler_ = euler ? 0 : steps_since_euler_ + 1;
@@ -127,6 +135,10 @@ double SymplecticIntegrator<D>::step(Particles<D>& P, const DtChooser<D>& choose
     pos_n_[i] = P.pos[i];
     vel_n_[i] = P.vel[i];
     rho_n_[i] = P.rho[i];
+    if (advected(P.kind[i])) {
+      P.pos[i] += half * P.vel[i];
+      continue;
+    }
     P.rho[i] += half * rates_n_.drho[i];
     if (moves(P.kind[i])) {
       P.pos[i] += half * P.vel[i];
@@ -139,6 +151,10 @@ double SymplecticIntegrator<D>::step(Particles<D>& P, const DtChooser<D>& choose
 
   // Corrector: from the state at n with the rates at n+1/2.
   for (std::size_t i = 0; i < n; ++i) {
+    if (advected(P.kind[i])) {
+      P.pos[i] = pos_n_[i] + dt * vel_n_[i];
+      continue;
+    }
     P.rho[i] = symplectic_density(rho_n_[i], P.rho[i], rates_half_.drho[i], dt);
     if (moves(P.kind[i])) {
       const Vec<D> v_new = vel_n_[i] + dt * rates_half_.acc[i];

@@ -17,11 +17,15 @@
 // [m/s^2] (gravity included), drho [kg/(m^3 s)] and max_visc [1/s] for every particle. It sees
 // P as const: P.p is not touched here, so the functor derives the pressure from P.rho itself.
 //
-// Particles: only ParticleKind::fluid particles move (position and velocity). Every other kind
-// (walls now; inlet, outlet and body particles until their issues give them prescribed motion)
-// keeps its position and velocity, and its density integrates like a fluid particle's (dynamic
-// boundary particles, DualSPHysics' DBC). DualSPHysics also floors wall densities at rho0; that
-// belongs to the boundary treatment and is not done here.
+// Particles: only ParticleKind::fluid particles move by the forces (position and velocity).
+// Open-boundary buffer particles (ParticleKind::inlet, outlet; open_boundary.hpp) move with their
+// own velocity, x^{n+1} = x^n + dt v^n (the imposed one; Symplectic: x^{n+1/2} = x^n + dt/2 v^n
+// in the predictor), and keep their velocity and density: both are set between steps by the
+// open boundaries, not integrated (DualSPHysics restores them the same way). Every other kind
+// (walls now; body particles until their issue gives them prescribed motion) keeps its position
+// and velocity, and its density integrates like a fluid particle's (dynamic boundary particles,
+// DualSPHysics' DBC). DualSPHysics also floors wall densities at rho0; that belongs to the
+// boundary treatment and is not done here.
 //
 // Verlet (Verlet 1967; DualSPHysics JSphCpu.cpp:1523,1638 per the note), a = dv/dt, D = drho/dt
 // at step n:

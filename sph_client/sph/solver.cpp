@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -109,6 +110,15 @@ double Solver<D>::step() {
 }
 
 template <int D>
+void Solver<D>::edit_particles(const ParticleEdit& edit) {
+  if (edit(P_, time_) && verlet_) verlet_->restart();  // its n-1 state is by index
+  update_pressure(P_, config_.interaction.eos);
+  health_ = check_health();
+  worst_.left_domain = std::max(worst_.left_domain, health_.left_domain);
+  worst_.bad_density = std::max(worst_.bad_density, health_.bad_density);
+}
+
+template <int D>
 void Solver<D>::after_step() {
   if (config_.clamp_wall_density) {
     const double rho0 = config_.interaction.eos.rho0;
@@ -116,15 +126,43 @@ void Solver<D>::after_step() {
       if (P_.kind[i] != ParticleKind::fluid && P_.rho[i] < rho0) P_.rho[i] = rho0;
     }
   }
+  if (config_.exclude_out_of_domain) exclude_lost_fluid();
   health_ = check_health();
   worst_.left_domain = std::max(worst_.left_domain, health_.left_domain);
   worst_.bad_density = std::max(worst_.bad_density, health_.bad_density);
+  worst_.excluded = excluded_;
   if (config_.reorder_every > 0 && steps_ % config_.reorder_every == 0) reorder();
+}
+
+template <int D>
+void Solver<D>::exclude_lost_fluid() {
+  std::size_t kept = 0;
+  const std::size_t n = P_.size();
+  std::vector<std::uint8_t> keep(n, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (P_.kind[i] == ParticleKind::fluid &&
+        !in_box<D>(P_.pos[i], config_.domain_lower, config_.domain_upper)) {
+      keep[i] = 0;
+      ++excluded_;
+      excluded_mass_ += P_.mass[i];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) kept += keep[i];
+  if (kept == n) return;
+  P_.for_each_field([&keep](auto& field) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < field.size(); ++i) {
+      if (keep[i]) field[out++] = field[i];
+    }
+    field.resize(out);
+  });
+  if (verlet_) verlet_->restart();  // its n-1 state is by index
 }
 
 template <int D>
 Health Solver<D>::check_health() const {
   Health h;
+  h.excluded = excluded_;
   const double rho0 = config_.interaction.eos.rho0;
   for (std::size_t i = 0; i < P_.size(); ++i) {
     if (P_.kind[i] != ParticleKind::fluid) continue;

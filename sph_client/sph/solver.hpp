@@ -25,10 +25,17 @@
 //   while (solver.time() < t_end) solver.step();       // returns the dt taken [s]
 //   solver.health(); solver.kinetic_energy(); solver.pressure_at(x);
 //
-// Nothing is removed: a particle that leaves the domain or whose density goes out of range is
-// counted in health() and kept (the cell list clamps it into an edge cell, so the search stays
-// exact); the caller decides whether to stop. DualSPHysics instead excludes such particles
-// (OUTPOS/OUTRHO, shared/notes/dualsphysics.md section 2), which loses mass silently.
+// Between steps, edit_particles lets a caller change the particles (the open boundaries convert,
+// create and remove buffer particles after every step; open_boundary.hpp).
+//
+// Particles that leave. A fluid particle outside the domain box (or at a non-finite position)
+// after a step is removed and counted (Health::excluded, excluded_mass), as DualSPHysics
+// excludes OUTPOS particles (shared/notes/dualsphysics.md section 2), but never silently: the
+// count is in health() and the runner logs it. Keeping such particles is worse than removing
+// them: one that spills over a wall falls freely outside the domain, its speed grows without
+// bound, and with it the sound-speed bound 10 |v|max of the time step (a dam break at dp = 0.02 m
+// went from dt = 6e-5 s to 3e-7 s that way). exclude_out_of_domain = false keeps them (counted
+// in left_domain). A particle with a bad density is counted, not removed.
 //
 // Pressure inside the rates functor. The integrators hand the functor a const Particles&, and
 // compute_rates reads P.p, so p must be updated on that state first. Both integrators evaluate
@@ -38,6 +45,7 @@
 // scratch Particles once per evaluation and works on the copy.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -64,15 +72,17 @@ struct SolverConfig {
   std::size_t reorder_every = 100;   ///< steps between reorderings into cell order, 0 = never
   bool clamp_wall_density = true;    ///< rho_wall >= rho0 after every step (DualSPHysics)
   double max_density_deviation = 0.5;  ///< |rho/rho0 - 1| above this counts as bad_density [-]
+  bool exclude_out_of_domain = true;   ///< remove (and count) fluid that leaves the domain box
   /// Wall pressure correction (paper section 3.2, mDBC); off by default (plain DBC).
   WallCorrectionParams wall_correction;
 };
 
 /// Fluid particles in trouble after the last step (they are kept, not removed).
 struct Health {
-  std::size_t left_domain = 0;  ///< outside the domain box, or at a non-finite position
+  std::size_t left_domain = 0;  ///< outside the domain box, or at a non-finite position (kept)
   std::size_t bad_density = 0;  ///< rho non-finite or |rho/rho0 - 1| > max_density_deviation
-  bool ok() const { return left_domain == 0 && bad_density == 0; }
+  std::size_t excluded = 0;     ///< removed so far for leaving the domain box (cumulative)
+  bool ok() const { return left_domain == 0 && bad_density == 0 && excluded == 0; }
 };
 
 template <int D>
@@ -89,6 +99,14 @@ class Solver {
   /// Advances one variable time step; returns its dt [s].
   double step();
 
+  /// Changes the particles between steps (open boundaries, open_boundary.hpp: kinds, values,
+  /// count): edit(P, time()) returns true when it added, removed or reordered particles. Then the
+  /// Verlet n-1 state (by index) is dropped, the next step being an Euler step, as after
+  /// reorder(); the Symplectic scheme and the cell list size themselves at every step. The
+  /// pressure follows the edited densities and the health is checked again.
+  using ParticleEdit = std::function<bool(Particles<D>&, double t)>;
+  void edit_particles(const ParticleEdit& edit);
+
   /// The particles. Their p is that of the last rate evaluation (for Symplectic the state at
   /// n+1/2 of the last step), not of the current rho: use pressure_at or eos.pressure(rho).
   const Particles<D>& particles() const { return P_; }
@@ -102,6 +120,8 @@ class Solver {
   const Health& health() const { return health_; }
   /// Largest counts seen after any step so far.
   const Health& worst_health() const { return worst_; }
+  /// Mass of the fluid particles removed for leaving the domain [kg] (per metre in 2-D).
+  double excluded_mass() const { return excluded_mass_; }
   /// Rate evaluations so far (2 per Symplectic step, 1 per Verlet step).
   std::size_t rate_evaluations() const;
   /// Counts of the wall correction at the last rate evaluation (all zero when it is off).
@@ -120,6 +140,7 @@ class Solver {
   void evaluate_rates(const Particles<D>& state, Rates<D>& out);
   double choose_dt(const Rates<D>& r) const;
   void after_step();
+  void exclude_lost_fluid();
   Health check_health() const;
   void reorder();
 
@@ -134,6 +155,8 @@ class Solver {
   std::size_t steps_ = 0;
   Health health_;
   Health worst_;
+  std::size_t excluded_ = 0;      // fluid particles removed for leaving the domain
+  double excluded_mass_ = 0.0;    // their mass [kg]
   WallCorrectionStats wall_stats_;
 };
 

@@ -249,20 +249,37 @@ TEST(HydrostaticTank, ReorderingAndVerletKeepTheSolution) {
 // Health counts, never removes: a fluid particle shot out of the domain and one with an
 // out-of-range density are counted and kept.
 TEST(HydrostaticTank, HealthCountsParticlesInTrouble) {
-  TaitEos eos;
-  TankFill<2> fill = small_tank(eos);
-  fill.particles.vel[0] = Vec<2>(0.0, -50.0);  // bottom-left fluid particle, into the wall
-  fill.particles.rho[1] = 1.6 * kRho0;
-  SolverConfig<2> cfg = tank_config(fill, eos);
-  cfg.domain_lower = fill.wall_lower - Vec<2>::Constant(0.001);
-  const std::size_t n = fill.particles.size();
-  Solver<2> solver(std::move(fill.particles), cfg);
-  EXPECT_EQ(solver.health().bad_density, 1u);
-  EXPECT_EQ(solver.health().left_domain, 0u);
-  while (solver.health().left_domain == 0 && solver.steps() < 500) solver.step();
-  EXPECT_GE(solver.worst_health().left_domain, 1u);
-  EXPECT_GE(solver.worst_health().bad_density, 1u);
-  EXPECT_EQ(solver.particles().size(), n);
+  // One fluid particle shot through the bottom wall, one with a bad density. By default the one
+  // that leaves the domain is removed and counted (with its mass); with exclude_out_of_domain =
+  // false it is kept and counted as out of the domain.
+  for (bool exclude : {true, false}) {
+    TaitEos eos;
+    TankFill<2> fill = small_tank(eos);
+    fill.particles.vel[0] = Vec<2>(0.0, -50.0);  // bottom-left fluid particle, into the wall
+    fill.particles.rho[1] = 1.6 * kRho0;
+    SolverConfig<2> cfg = tank_config(fill, eos);
+    cfg.domain_lower = fill.wall_lower - Vec<2>::Constant(0.001);
+    cfg.exclude_out_of_domain = exclude;
+    const std::size_t n = fill.particles.size();
+    const double m = fill.particles.mass[0];
+    Solver<2> solver(std::move(fill.particles), cfg);
+    EXPECT_EQ(solver.health().bad_density, 1u);
+    EXPECT_EQ(solver.health().left_domain, 0u);
+    const auto gone = [&] { return solver.health().left_domain + solver.health().excluded; };
+    while (gone() == 0 && solver.steps() < 500) solver.step();
+    EXPECT_GE(solver.worst_health().bad_density, 1u);
+    EXPECT_FALSE(solver.worst_health().ok());
+    if (exclude) {
+      EXPECT_EQ(solver.health().excluded, 1u);
+      EXPECT_EQ(solver.health().left_domain, 0u);
+      EXPECT_EQ(solver.excluded_mass(), m);
+      EXPECT_EQ(solver.particles().size(), n - 1);
+    } else {
+      EXPECT_GE(solver.worst_health().left_domain, 1u);
+      EXPECT_EQ(solver.health().excluded, 0u);
+      EXPECT_EQ(solver.particles().size(), n);
+    }
+  }
 }
 
 // 3-D fill: walls on the bottom and all four sides, counts and densities.

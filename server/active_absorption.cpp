@@ -1,0 +1,54 @@
+#include "server/active_absorption.hpp"
+
+#include <cassert>
+#include <cmath>
+
+namespace wavebroker::server {
+
+double ActiveAbsorption::LowPass::update(double e, double dt, double tau) {
+  if (tau <= 0.0) return value = e;
+  value += (1.0 - std::exp(-dt / tau)) * (e - value);  // exact for e constant over dt
+  return value;
+}
+
+ActiveAbsorption::ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g,
+                                   double depth, int direction)
+    : settings_(settings), c_(std::sqrt(g / depth)), sign_(direction < 0 ? -1.0 : 1.0) {
+  assert(g > 0.0 && depth > 0.0);
+}
+
+ActiveAbsorption::Correction ActiveAbsorption::correct(double t, double dt,
+                                                       std::span<const double> eta_gauge,
+                                                       std::span<const double> eta_awas,
+                                                       bool source_ramping,
+                                                       std::vector<double>& u_in,
+                                                       std::vector<double>& u_out) {
+  Correction c;
+  const bool active = settings_.start_time ? t >= *settings_.start_time : !source_ramping;
+  if (!active) return c;
+  // e = eta_WG - eta_AWAS [m] at gauge i, filtered; a missing (NaN) reading skips boundary i.
+  auto error = [&](std::size_t i, LowPass& filter, double& du, double sign) {
+    assert(i < eta_gauge.size() && i < eta_awas.size());
+    const double e = eta_gauge[i] - eta_awas[i];
+    if (!std::isfinite(e)) {
+      ++skipped_;
+      return;
+    }
+    du = sign * c_ * filter.update(e, dt, settings_.filter_time);
+    c.applied = true;
+  };
+  // eq. 15: u_in = u_1 - (eta_WG,in - eta_AWAS,in) sqrt(g/d)
+  if (settings_.inlet) error(0, in_, c.du_in, -sign_);
+  // eq. 16: u_out = u_2 - (eta_AWAS,out - eta_WG,out) sqrt(g/d) = u_2 + (eta_WG,out - eta_AWAS,out) sqrt(g/d)
+  if (settings_.outlet) error(1, out_, c.du_out, +sign_);
+  if (c.du_in != 0.0) {
+    for (double& u : u_in) u += c.du_in;
+  }
+  if (c.du_out != 0.0) {
+    for (double& u : u_out) u += c.du_out;
+  }
+  if (c.applied) ++corrected_;
+  return c;
+}
+
+}  // namespace wavebroker::server

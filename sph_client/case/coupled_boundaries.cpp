@@ -1,0 +1,147 @@
+#include "sph_client/case/coupled_boundaries.hpp"
+
+#include <cmath>
+
+#include "common/input_error.hpp"
+#include "common/log.hpp"
+
+namespace wavebroker::sph {
+
+namespace {
+
+BufferZoneSpec zone_spec(const CouplingSpec& c, double dp, double z_top, bool inlet) {
+  BufferZoneSpec z;
+  z.kind = inlet ? ParticleKind::inlet : ParticleKind::outlet;
+  z.side = inlet ? BufferZoneSpec::Side::left : BufferZoneSpec::Side::right;
+  z.x_threshold = inlet ? c.inlet_x : c.outlet_x;
+  z.layers = c.layers;
+  z.dp = dp;
+  z.z_bed = c.z_bed;
+  z.z_top = z_top;
+  return z;
+}
+
+ZoneValues still() {
+  ZoneValues v;
+  v.u = VelocityProfile::uniform(0.0);
+  return v;
+}
+
+}  // namespace
+
+CoupledBoundaries::CoupledBoundaries(const CouplingSpec& spec, const SolverConfig<2>& solver,
+                                     double dp, Particles<2>& P)
+    : spec_(spec),
+      params_([&] {
+        OpenBoundaryParams<2> p;
+        p.eos = solver.interaction.eos;
+        p.g = -solver.interaction.gravity[1];
+        p.h = solver.interaction.h;
+        p.dp = dp;
+        p.swl = spec.z_bed + spec.depth;
+        p.domain_lower = solver.domain_lower;
+        p.domain_upper = solver.domain_upper;
+        return p;
+      }()),
+      ob_(params_) {
+  const double z_top = solver.domain_upper[1];
+  ob_.add_zone(zone_spec(spec, dp, z_top, true), ZoneValuesSource(still()));
+  ob_.add_zone(zone_spec(spec, dp, z_top, false), ZoneValuesSource(still()));
+  ob_.fill(P, 0.0);
+
+  scene_.g = params_.g;
+  scene_.depth = spec.depth;
+  scene_.dp = dp;
+  scene_.dt_coupling = spec.dt;
+  std::vector<double> levels;  // buffer rows from the bed up to 1.5 d, relative to the SWL
+  for (double z = spec.z_bed + 0.5 * dp; z <= spec.z_bed + 1.5 * spec.depth + 1e-12; z += dp) {
+    levels.push_back(z - params_.swl);
+  }
+  scene_.inlet = {spec.inlet_x, levels};
+  scene_.outlet = {spec.outlet_x, levels};
+  scene_.gauge_x = ob_.gauge_positions(spec.gauge_offset_dp);
+  for (double x : spec.gauges_x) scene_.gauge_x.push_back(x);
+  scene_.absorption = spec.absorption;
+  names_ = {"WG_in", "WG_out"};
+  for (std::size_t k = 0; k < spec.gauges_x.size(); ++k) names_.push_back("G" + std::to_string(k + 1));
+}
+
+void CoupledBoundaries::connect(const std::string& case_name) {
+  spec_.client.client_name = "sph_client (" + case_name + ")";
+  client_ = std::make_unique<client::CouplingClient>(spec_.client);
+  const protocol::Welcome& w = client_->connect(scene_, spec_.source);
+  session_ = w.session_id;
+  last_ = w.initial;
+  target_ = w.initial.eta_target;
+  eta_sent_.assign(scene_.gauge_x.size(), kNaN);
+  logger("client")->info("coupled: session {} with {}, source {}; inlet x = {}, outlet x = {}, "
+                         "{} levels, gauges at {}, dt_c = {} s, absorption {}",
+                         w.session_id, w.broker, w.source.dump(), spec_.inlet_x, spec_.outlet_x,
+                         scene_.inlet.z.size(), nlohmann::json(scene_.gauge_x).dump(), spec_.dt,
+                         spec_.absorption ? "on" : "off");
+  ob_.values(0) = ZoneValuesSource(inlet_values(last_));
+  ob_.values(1) = ZoneValuesSource(outlet_values(last_));
+}
+
+ZoneValues CoupledBoundaries::inlet_values(const protocol::BoundaryValues& v) const {
+  ZoneValues z;
+  for (std::size_t k = 0; k < scene_.inlet.z.size(); ++k) z.u.z.push_back(scene_.inlet.z[k] + params_.swl);
+  z.u.u = v.u_in;
+  z.eta = v.eta_in;
+  return z;
+}
+
+ZoneValues CoupledBoundaries::outlet_values(const protocol::BoundaryValues& v) const {
+  ZoneValues z;
+  for (std::size_t k = 0; k < scene_.outlet.z.size(); ++k) z.u.z.push_back(scene_.outlet.z[k] + params_.swl);
+  z.u.u = v.u_out;
+  z.eta = 0.0;  // extrapolated from the fluid, not imposed (paper table 1)
+  return z;
+}
+
+double CoupledBoundaries::coupling_time() const { return client_ ? client_->time() : 0.0; }
+
+std::size_t CoupledBoundaries::advance(Solver<2>& solver) {
+  const double t0 = client_->time();
+  t_sent_ = solver.time();
+  const double z_low = spec_.z_bed, z_high = params_.domain_upper[1];
+  eta_sent_ = measure_eta<2>(solver.particles(), scene_.gauge_x, params_, z_low, z_high);
+  target_ = last_.eta_target;  // the source's eta at t0, what eta_sent_ is compared with
+  const protocol::StepReply& r = client_->step(eta_sent_);
+  if (r.flags & protocol::step_flag_absorption) ++absorbed_;
+  const double t1 = r.values.t;
+  ob_.values(0).set_levels(t0, inlet_values(last_), t1, inlet_values(r.values));
+  ob_.values(1).set_levels(t0, outlet_values(last_), t1, outlet_values(r.values));
+  last_ = r.values;
+  std::size_t steps = 0;
+  while (solver.time() < t1 - 1e-12) {
+    solver.step();
+    solver.edit_particles([&](Particles<2>& P, double t) { return ob_.apply(P, t).layout_changed; });
+    ++steps;
+  }
+  return steps;
+}
+
+void CoupledBoundaries::bye(const std::string& reason) {
+  if (client_) client_->bye(reason);
+}
+
+std::vector<std::string> CoupledBoundaries::columns() const {
+  std::vector<std::string> c{"t_wg"};
+  for (const auto& n : names_) {
+    c.push_back("eta_" + n);
+    c.push_back("target_" + n);
+  }
+  return c;
+}
+
+std::vector<double> CoupledBoundaries::values() const {
+  std::vector<double> v{t_sent_};
+  for (std::size_t k = 0; k < names_.size(); ++k) {
+    v.push_back(k < eta_sent_.size() ? eta_sent_[k] : kNaN);
+    v.push_back(k < target_.size() ? target_[k] : kNaN);
+  }
+  return v;
+}
+
+}  // namespace wavebroker::sph

@@ -1,0 +1,94 @@
+#pragma once
+// The coupled part of a case run: the SPH domain's inlet and outlet buffer zones (sph/
+// open_boundary.hpp) fed by the broker over the coupling protocol (coupling_client.hpp), the
+// per-step exchange of the paper's section 4.3:
+//
+//   connect:   hello (scene: depth, dp, dt_c, inlet/outlet levels, gauges WG_in, WG_out, ...)
+//              -> welcome: boundary values at t_start
+//   advance, one coupling step t -> t + dt_c:
+//     eta_WG = measure_eta(P, gauge_x)                 the SPH surface at every gauge, at t
+//     reply  = step(eta_WG)                            u_in(z), eta_in, u_out(z) at t + dt_c,
+//                                                      corrected by the broker (eqs. 15, 16)
+//     zones' values: linear in time from t to t + dt_c (ZoneValuesSource::set_levels)
+//     SPH sub-steps until t + dt_c, each followed by the zones' conversions (apply)
+//   bye at the end.
+//
+// Coordinates. The case has the bed at z_bed and the still-water level at z_bed + depth; the
+// protocol measures z up from the still-water level (PROTOCOL.md 5.1.1) and x along the flume
+// in the case's own x, so the broker evaluates its source at the case's inlet and outlet x.
+// The last sub-step may end past t + dt_c by less than one SPH dt (the zones then hold the
+// t + dt_c values); the gauges sent with the next request are measured at that time.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/messages.hpp"
+#include "sph_client/coupling_client.hpp"
+#include "sph_client/sph/gauges.hpp"
+#include "sph_client/sph/open_boundary.hpp"
+#include "sph_client/sph/solver.hpp"
+
+namespace wavebroker::sph {
+
+struct CouplingSpec {
+  bool enabled = false;
+  double depth = 0.0;          ///< still-water depth d [m]
+  double z_bed = 0.0;          ///< bed level in case coordinates [m]
+  double inlet_x = 0.0;        ///< inlet threshold x [m] (buffer at smaller x)
+  double outlet_x = 0.0;       ///< outlet threshold x [m] (buffer at larger x)
+  int layers = 8;              ///< n_l buffer layers per zone (paper: 8)
+  double gauge_offset_dp = 8;  ///< WG_in / WG_out distance from the thresholds, in dp
+  double dt = 0.0;             ///< coupling step dt_c [s]
+  std::vector<double> gauges_x;  ///< more gauges sent to the broker (checked there too) [m]
+  nlohmann::json source;       ///< wave-source spec; null: the broker's default
+  std::optional<protocol::AbsorptionSettings> absorption;  ///< absent: no active absorption
+  client::ClientOptions client;  ///< broker address (set from the command line)
+};
+
+class CoupledBoundaries {
+ public:
+  /// Adds the buffer particles of both zones to P (before the Solver is built). The domain box
+  /// and the physics come from the solver configuration.
+  CoupledBoundaries(const CouplingSpec& spec, const SolverConfig<2>& solver, double dp,
+                    Particles<2>& P);
+
+  /// Hello/welcome; throws client::CouplingError.
+  void connect(const std::string& case_name);
+
+  /// One coupling step (see the header); returns the SPH steps taken.
+  std::size_t advance(Solver<2>& solver);
+
+  void bye(const std::string& reason);
+
+  /// gauges.csv columns this adds: t_wg (the SPH time the last request's gauges were measured
+  /// at), then eta_<gauge> and target_<gauge> for WG_in, WG_out and the extra gauges G1, G2, ...
+  /// (the measured value sent with the last request, and the source's own eta then).
+  std::vector<std::string> columns() const;
+  std::vector<double> values() const;
+
+  const OpenBoundaries<2>& zones() const { return ob_; }
+  double coupling_time() const;          ///< time of the next request [s]
+  std::uint64_t session_id() const { return session_; }
+  std::uint64_t absorbed_steps() const { return absorbed_; }
+
+ private:
+  ZoneValues inlet_values(const protocol::BoundaryValues& v) const;
+  ZoneValues outlet_values(const protocol::BoundaryValues& v) const;
+
+  CouplingSpec spec_;
+  OpenBoundaryParams<2> params_;
+  OpenBoundaries<2> ob_;
+  protocol::Scene scene_;
+  std::unique_ptr<client::CouplingClient> client_;
+  protocol::BoundaryValues last_;        // values at the current coupling time
+  std::vector<double> eta_sent_, target_;  // last request's gauges and their targets
+  double t_sent_ = kNaN;                   // SPH time they were measured at [s]
+  std::uint64_t session_ = 0, absorbed_ = 0;
+  std::vector<std::string> names_;
+};
+
+}  // namespace wavebroker::sph

@@ -1,0 +1,156 @@
+// Active absorption (paper eqs. 15-16) on synthetic gauge data: signs, magnitudes, filter, start,
+// missing readings, per-boundary switches.
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "server/active_absorption.hpp"
+
+namespace wavebroker::server {
+namespace {
+
+constexpr double kG = 9.81, kD = 0.4;
+const double kC = std::sqrt(kG / kD);  // sqrt(g/d) [1/s]
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+protocol::AbsorptionSettings from_start() {
+  protocol::AbsorptionSettings s;
+  s.start_time = 0.0;
+  return s;
+}
+
+struct Lines {
+  std::vector<double> u_in = {0.1, 0.2, 0.3}, u_out = {-0.1, 0.0};
+};
+
+TEST(ActiveAbsorption, InletMeasuredAboveTargetLowersUInByEq15) {
+  ActiveAbsorption a(from_start(), kG, kD);
+  Lines l;
+  // eta_WG,in - eta_AWAS,in = +0.01 m; outlet gauge on target.
+  const auto c = a.correct(0.0, 0.01, std::vector{0.06, 0.02}, std::vector{0.05, 0.02}, false,
+                           l.u_in, l.u_out);
+  EXPECT_TRUE(c.applied);
+  EXPECT_NEAR(c.du_in, -0.01 * kC, 1e-15);
+  EXPECT_NEAR(l.u_in[0], 0.1 - 0.01 * kC, 1e-15);
+  EXPECT_NEAR(l.u_in[2], 0.3 - 0.01 * kC, 1e-15);  // uniform over depth
+  EXPECT_EQ(c.du_out, 0.0);
+  EXPECT_EQ(l.u_out, (std::vector{-0.1, 0.0}));
+  EXPECT_NEAR(a.celerity(), 4.95227, 1e-5);
+}
+
+TEST(ActiveAbsorption, OutletMeasuredAboveTargetRaisesUOutByEq16) {
+  ActiveAbsorption a(from_start(), kG, kD);
+  Lines l;
+  // eta_AWAS,out - eta_WG,out = -0.02 m  ->  u_out = u_2 + 0.02 sqrt(g/d)
+  const auto c = a.correct(0.0, 0.01, std::vector{0.0, 0.01}, std::vector{0.0, -0.01}, false,
+                           l.u_in, l.u_out);
+  EXPECT_NEAR(c.du_out, 0.02 * kC, 1e-15);
+  EXPECT_NEAR(l.u_out[0], -0.1 + 0.02 * kC, 1e-15);
+  EXPECT_EQ(c.du_in, 0.0);
+  // Below target: the other way round at both ends.
+  const auto d = a.correct(0.01, 0.01, std::vector{-0.01, -0.01}, std::vector{0.0, 0.0}, false,
+                           l.u_in, l.u_out);
+  EXPECT_NEAR(d.du_in, +0.01 * kC, 1e-15);
+  EXPECT_NEAR(d.du_out, -0.01 * kC, 1e-15);
+}
+
+TEST(ActiveAbsorption, AFlumeRunningTowardsMinusXFlipsBothSigns) {
+  ActiveAbsorption a(from_start(), kG, kD, -1);
+  Lines l;
+  const auto c = a.correct(0.0, 0.01, std::vector{0.01, 0.01}, std::vector{0.0, 0.0}, false,
+                           l.u_in, l.u_out);
+  EXPECT_NEAR(c.du_in, +0.01 * kC, 1e-15);
+  EXPECT_NEAR(c.du_out, -0.01 * kC, 1e-15);
+}
+
+TEST(ActiveAbsorption, NaNReadingSkipsThatBoundaryAndIsCounted) {
+  ActiveAbsorption a(from_start(), kG, kD);
+  Lines l;
+  const Lines before;
+  auto c = a.correct(0.0, 0.01, std::vector{kNaN, 0.01}, std::vector{0.0, 0.0}, false, l.u_in,
+                     l.u_out);
+  EXPECT_TRUE(c.applied);  // the outlet was corrected
+  EXPECT_EQ(c.du_in, 0.0);
+  EXPECT_EQ(l.u_in, before.u_in);
+  EXPECT_NEAR(c.du_out, 0.01 * kC, 1e-15);
+  EXPECT_EQ(a.skipped_non_finite(), 1u);
+
+  l = Lines{};
+  c = a.correct(0.01, 0.01, std::vector{kNaN, kNaN}, std::vector{0.0, 0.0}, false, l.u_in,
+                l.u_out);
+  EXPECT_FALSE(c.applied);
+  EXPECT_EQ(l.u_in, before.u_in);
+  EXPECT_EQ(l.u_out, before.u_out);
+  EXPECT_EQ(a.skipped_non_finite(), 3u);
+  EXPECT_EQ(a.corrected_steps(), 1u);
+}
+
+TEST(ActiveAbsorption, FilterFollowsAFirstOrderStepResponse) {
+  auto s = from_start();
+  s.filter_time = 0.1;  // tau [s]
+  ActiveAbsorption a(s, kG, kD);
+  const double dt = 0.01, e = 0.01;
+  double du = 0.0;
+  for (int n = 1; n <= 30; ++n) {
+    Lines l;
+    du = a.correct((n - 1) * dt, dt, std::vector{e, 0.0}, std::vector{0.0, 0.0}, false, l.u_in,
+                   l.u_out).du_in;
+    // e_f(t) = e (1 - exp(-t/tau)) after t = n dt
+    EXPECT_NEAR(du, -kC * e * (1.0 - std::exp(-n * dt / s.filter_time)), 1e-14) << n;
+    if (n == 10) {
+      EXPECT_NEAR(du / (-kC * e), 1.0 - std::exp(-1.0), 1e-12);  // 63 % at t = tau
+    }
+  }
+  // A missing reading keeps the filter where it was.
+  Lines l;
+  a.correct(0.30, dt, std::vector{kNaN, 0.0}, std::vector{0.0, 0.0}, false, l.u_in, l.u_out);
+  const double next = a.correct(0.31, dt, std::vector{e, 0.0}, std::vector{0.0, 0.0}, false,
+                                l.u_in, l.u_out).du_in;
+  EXPECT_NEAR(next, -kC * e * (1.0 - std::exp(-31 * dt / s.filter_time)), 1e-14);
+}
+
+TEST(ActiveAbsorption, NothingBeforeTheStartTime) {
+  auto s = from_start();
+  s.start_time = 0.5;
+  ActiveAbsorption a(s, kG, kD);
+  Lines l;
+  const Lines before;
+  auto c = a.correct(0.49, 0.01, std::vector{0.01, 0.01}, std::vector{0.0, 0.0}, false, l.u_in,
+                     l.u_out);
+  EXPECT_FALSE(c.applied);
+  EXPECT_EQ(l.u_in, before.u_in);
+  c = a.correct(0.5, 0.01, std::vector{0.01, 0.01}, std::vector{0.0, 0.0}, true, l.u_in, l.u_out);
+  EXPECT_TRUE(c.applied);  // an explicit start time overrides the ramp
+}
+
+TEST(ActiveAbsorption, WithoutAStartTimeItWaitsForTheRampToEnd) {
+  ActiveAbsorption a(protocol::AbsorptionSettings{}, kG, kD);
+  Lines l;
+  EXPECT_FALSE(a.correct(0.0, 0.01, std::vector{0.01, 0.01}, std::vector{0.0, 0.0}, true, l.u_in,
+                         l.u_out).applied);
+  EXPECT_TRUE(a.correct(0.01, 0.01, std::vector{0.01, 0.01}, std::vector{0.0, 0.0}, false,
+                        l.u_in, l.u_out).applied);
+}
+
+TEST(ActiveAbsorption, EachBoundaryCanBeSwitchedOff) {
+  auto s = from_start();
+  s.inlet = false;
+  ActiveAbsorption a(s, kG, kD);
+  Lines l;
+  const auto c = a.correct(0.0, 0.01, std::vector{0.01, 0.01}, std::vector{0.0, 0.0}, false,
+                           l.u_in, l.u_out);
+  EXPECT_EQ(c.du_in, 0.0);
+  EXPECT_EQ(l.u_in, Lines{}.u_in);
+  EXPECT_NEAR(c.du_out, 0.01 * kC, 1e-15);
+  // The outlet-only case needs just the inlet gauge index 1; an inlet-only one only gauge 0.
+  auto t = from_start();
+  t.outlet = false;
+  ActiveAbsorption b(t, kG, kD);
+  EXPECT_NEAR(b.correct(0.0, 0.01, std::vector{0.01}, std::vector{0.0}, false, l.u_in, l.u_out)
+                  .du_in, -0.01 * kC, 1e-15);
+}
+
+}  // namespace
+}  // namespace wavebroker::server
