@@ -27,13 +27,16 @@ for _ in $(seq 100); do
   kill -0 "$broker" 2>/dev/null || { echo "wavebroker did not start (port $port in use? set WAVEBROKER_PORT)" >&2; exit 1; }
   sleep 0.05
 done
+[ -f run/port ] || { echo "wavebroker did not report its port within 5 s" >&2; exit 1; }
 
 t_end=$(awk -v n="$periods" 'BEGIN { print n * 1.2 }')
+status=0
 build/sph_client/sph_client --case examples/flume_2d/case.json --case-dp "$dp" --t-end "$t_end" \
-    --out run/flume --port "$port"
+    --out run/flume --port "$port" || status=$?
 kill -TERM "$broker"
-wait "$broker"
+wait "$broker" || true
 trap - EXIT
+[ "$status" -eq 0 ] || { echo "sph_client failed (exit $status); the broker's record is run/default.h5" >&2; exit "$status"; }
 
 echo
 echo "SPH output in run/flume/ (gauges.csv, diagnostics.csv, run.h5, particles.pvd for ParaView)."

@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
     --periods) periods="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --source) source="$2"; shift 2 ;;
-    -h|--help) sed -n 2,11p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,10p "$0"; exit 0 ;;
     *) echo "run.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -329,7 +329,9 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
     cp.dt = positive(k, "dt");
     cp.gauges_x = k.numbers_or_empty("gauges_x", 1000);
     for (double x : cp.gauges_x) {
-      if (!std::isfinite(x)) k.fail("gauges_x", "expected finite positions");
+      if (!(x > cp.inlet_x && x < cp.outlet_x)) {
+        k.fail("gauges_x", "expected positions between inlet_x and outlet_x (in the fluid)");
+      }
     }
     if (k.has("source")) {
       cp.source = k.any("source");

@@ -4,9 +4,11 @@
 #include <cstdint>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 
+#include "common/input_error.hpp"
 #include "common/log.hpp"
 #include "sph_client/case/coupled_boundaries.hpp"
 #include "sph_client/case/table_output.hpp"
@@ -102,6 +104,33 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
+// The buffer zones continue the fluid's lattice: thresholds and bed on lattice faces, and the
+// fluid filled up to the declared still-water level (else the gauges read a constant offset and
+// absorption turns it into a current).
+void check_coupling_lattice(const CaseSpec& spec, const Geometry2& geo) {
+  const CouplingSpec& cs = spec.coupling;
+  const double dp = spec.geometry.dp;
+  const auto on_face = [&](double v, double origin, const char* key) {
+    const double c = (v - origin) / dp;
+    if (!(std::abs(c - std::round(c)) <= 1e-6)) {
+      throw InputError(std::string("case.coupling.") + key + ": must lie on a lattice face (origin + whole multiples of dp = " +
+                       std::to_string(dp) + " m)");
+    }
+  };
+  on_face(cs.inlet_x, spec.geometry.origin[0], "inlet_x");
+  on_face(cs.outlet_x, spec.geometry.origin[0], "outlet_x");
+  on_face(cs.z_bed, spec.geometry.origin[1], "z_bed");
+  on_face(cs.z_bed + cs.depth, spec.geometry.origin[1], "depth");
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < geo.fluid_count; ++i) top = std::max(top, geo.particles.pos[i][1]);
+  top += 0.5 * dp;
+  if (!(std::abs(top - (cs.z_bed + cs.depth)) <= 0.01 * dp)) {
+    throw InputError("case.coupling.depth: the fluid is filled up to z = " + std::to_string(top) +
+                     " m, not to the still-water level z_bed + depth = " +
+                     std::to_string(cs.z_bed + cs.depth) + " m");
+  }
+}
+
 }  // namespace
 
 RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic<bool>* stop) {
@@ -109,6 +138,7 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   Geometry2 geo = fill_geometry(spec.geometry);
   const CouplingSpec& cs = spec.coupling;
   if (cs.enabled) {  // the domain box must hold both buffer zones
+    check_coupling_lattice(spec, geo);
     const double W = cs.layers * spec.geometry.dp;
     geo.lower = geo.lower.cwiseMin(Vec<2>(cs.inlet_x - W, cs.z_bed));
     geo.upper = geo.upper.cwiseMax(Vec<2>(cs.outlet_x + W, cs.z_bed + cs.depth));
@@ -261,9 +291,9 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   if (diag_step != solver.steps()) diagnostics.append(diagnostic_row(spec, solver, e));
   if (vtk && vtk_step != solver.steps()) vtk->write<2>(solver.particles(), prm.eos, solver.time());
   e = energy_budget<2>(solver.particles(), prm.eos, prm.gravity);
+  if (coupling) coupling->bye(sum.stopped_early ? "stopped" : "done");
   write_h5();
   if (coupling) {
-    coupling->bye(sum.stopped_early ? "stopped" : "done");
     const auto& c = coupling->zones().totals();
     log->info("open boundaries: inflow {} ({:.4g} kg/m), outflow {} ({:.4g} kg/m), created {}, "
               "removed {}, lost {}; {} coupling steps corrected by active absorption",

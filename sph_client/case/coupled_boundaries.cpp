@@ -45,6 +45,13 @@ CoupledBoundaries::CoupledBoundaries(const CouplingSpec& spec, const SolverConfi
       }()),
       ob_(params_) {
   const double z_top = solver.domain_upper[1];
+  // Bed walls whose ghost node lies in a buffer zone have no fluid to extrapolate from (the
+  // ghost interpolation reads fluid only): they keep plain DBC.
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.kind[i] != ParticleKind::wall || P.ghost[i].squaredNorm() == 0.0) continue;
+    const double xg = P.pos[i][0] + P.ghost[i][0];
+    if (xg < spec.inlet_x || xg > spec.outlet_x) P.ghost[i].setZero();
+  }
   ob_.add_zone(zone_spec(spec, dp, z_top, true), ZoneValuesSource(still()));
   ob_.add_zone(zone_spec(spec, dp, z_top, false), ZoneValuesSource(still()));
   ob_.fill(P, 0.0);
@@ -63,11 +70,13 @@ CoupledBoundaries::CoupledBoundaries(const CouplingSpec& spec, const SolverConfi
   for (double x : spec.gauges_x) scene_.gauge_x.push_back(x);
   scene_.absorption = spec.absorption;
   names_ = {"WG_in", "WG_out"};
-  for (std::size_t k = 0; k < spec.gauges_x.size(); ++k) names_.push_back("G" + std::to_string(k + 1));
+  for (std::size_t k = 0; k < spec.gauges_x.size(); ++k) names_.push_back(std::string("G").append(std::to_string(k + 1)));
 }
 
 void CoupledBoundaries::connect(const std::string& case_name) {
-  spec_.client.client_name = "sph_client (" + case_name + ")";
+  // (appends, not operator+ on a literal: GCC 12 warns falsely about that, -Wrestrict)
+  spec_.client.client_name = "sph_client (";
+  spec_.client.client_name.append(case_name).append(")");
   client_ = std::make_unique<client::CouplingClient>(spec_.client);
   const protocol::Welcome& w = client_->connect(scene_, spec_.source);
   session_ = w.session_id;
@@ -129,8 +138,8 @@ void CoupledBoundaries::bye(const std::string& reason) {
 std::vector<std::string> CoupledBoundaries::columns() const {
   std::vector<std::string> c{"t_wg"};
   for (const auto& n : names_) {
-    c.push_back("eta_" + n);
-    c.push_back("target_" + n);
+    c.push_back(std::string("eta_").append(n));
+    c.push_back(std::string("target_").append(n));
   }
   return c;
 }

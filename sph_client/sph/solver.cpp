@@ -123,7 +123,9 @@ void Solver<D>::after_step() {
   if (config_.clamp_wall_density) {
     const double rho0 = config_.interaction.eos.rho0;
     for (std::size_t i = 0; i < P_.size(); ++i) {
-      if (P_.kind[i] != ParticleKind::fluid && P_.rho[i] < rho0) P_.rho[i] = rho0;
+      // Walls and bodies only: buffer particles get their density from the open boundaries.
+      const bool wall = P_.kind[i] == ParticleKind::wall || P_.kind[i] == ParticleKind::body;
+      if (wall && P_.rho[i] < rho0) P_.rho[i] = rho0;
     }
   }
   if (config_.exclude_out_of_domain) exclude_lost_fluid();

@@ -271,6 +271,7 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
   EXPECT_GT(n_mid, 50);
   EXPECT_LT(in, TOL_IN * kH);
   EXPECT_LT(mid, TOL_MID * kH);
+  EXPECT_LT(wg_out, TOL_MID * kH);
   // The broker's record has the live checks and the absorption corrections.
   kill(broker, SIGTERM);
   EXPECT_EQ(wait_exit(broker), 0);

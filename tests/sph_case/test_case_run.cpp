@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/input_error.hpp"
 #include "sph_client/case/case_run.hpp"
 
 namespace wavebroker::sph {
@@ -123,6 +124,40 @@ TEST(CaseRun, CoarseDamBreakWritesEveryOutput) {
   EXPECT_NEAR(rows.front()[2], 1000 * 9.81 * 0.86, 0.05 * 1000 * 9.81 * 0.86);
   EXPECT_LT(rows.back()[2], rows.front()[2]);
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace wavebroker::sph
+
+namespace wavebroker::sph {
+namespace {
+
+// A coupled case whose fluid does not reach the declared still-water level, or whose thresholds
+// are off the lattice, is refused before any connection is made (no broker needed here).
+TEST(CaseRun, CoupledCaseOffTheLatticeOrTheStillWaterLevelIsRefused) {
+  const auto base = nlohmann::json::parse(R"({
+    "dp": 0.02, "time": {"t_end": 1.0},
+    "geometry": {"fluid": [{"shape": "box", "lower": [0, 0], "upper": [2, 0.4]}],
+                 "walls": [{"shape": "line", "points": [[-0.4, 0], [2.4, 0]], "layers": 4}]},
+    "coupling": {"depth": 0.4, "inlet_x": 0, "outlet_x": 2, "dt": 0.01}
+  })");
+  const auto error = [](nlohmann::json j) {
+    try {
+      run_case(read_case(j), testing::TempDir() + "coupled_refused");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  auto j = base;
+  j["coupling"]["depth"] = 0.44;
+  EXPECT_NE(error(j).find("case.coupling.depth: the fluid is filled up to z = 0.4"), std::string::npos) << error(j);
+  j = base;
+  j["coupling"]["outlet_x"] = 1.99;
+  EXPECT_NE(error(j).find("case.coupling.outlet_x: must lie on a lattice face"), std::string::npos) << error(j);
+  j = base;
+  j["coupling"]["gauges_x"] = {2.1};
+  EXPECT_THROW(read_case(j), InputError);
 }
 
 }  // namespace
