@@ -2,6 +2,7 @@
 
 #include <cstddef>
 
+#include "sph_client/sph/parallel.hpp"
 #include "sph_client/sph/wendland_kernel.hpp"
 
 namespace wavebroker::sph {
@@ -22,13 +23,14 @@ void update_pressure(Particles<D>& P, const TaitEos& eos) {
   const auto n = static_cast<std::ptrdiff_t>(P.size());
   assert(P.p.size() == P.size() && P.rho.size() == P.size());
   const int whole = WholePower::exponent_of(eos.gamma);
+  const bool threads = use_threads(P.size());
   if (whole == 0) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (threads)
     for (std::ptrdiff_t a = 0; a < n; ++a) P.p[a] = eos.pressure(P.rho[a]);
     return;
   }
   const double B = eos.B(), rho0 = eos.rho0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (threads)
   for (std::ptrdiff_t a = 0; a < n; ++a) {
     assert(P.rho[a] > 0.0);
     P.p[a] = B * (WholePower::of(P.rho[a] / rho0, whole) - 1.0);
@@ -321,7 +323,7 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
   const auto& order = cells.order();
 
   double max_visc = 0.0;
-#pragma omp parallel reduction(max : max_visc)
+#pragma omp parallel reduction(max : max_visc) if (use_threads(P.size()))
   {
     // The fields in slot order; the sums zeroed.
 #pragma omp for schedule(static)

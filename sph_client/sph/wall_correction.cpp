@@ -1,5 +1,7 @@
 #include "sph_client/sph/wall_correction.hpp"
 
+#include "sph_client/sph/parallel.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cstddef>
@@ -47,7 +49,8 @@ WallCorrectionStats correct_wall_densities(Particles<D>& P, const CellList<D>& c
   const auto n = static_cast<std::ptrdiff_t>(P.size());
   std::size_t first_order = 0, shepard = 0, none = 0, clamped = 0;
   // Writes rho of boundary particles only; the interpolation reads rho of fluid particles only.
-#pragma omp parallel for schedule(static) reduction(+ : first_order, shepard, none, clamped)
+#pragma omp parallel for schedule(static) reduction(+ : first_order, shepard, none, clamped) \
+    if (use_threads(P.size()))
   for (std::ptrdiff_t b = 0; b < n; ++b) {
     const auto i = static_cast<std::size_t>(b);
     if (!has_wall_correction(P, i)) continue;

@@ -23,6 +23,7 @@
 
 #include "sph_client/sph/cell_list.hpp"
 #include "sph_client/sph/interaction.hpp"
+#include "sph_client/sph/parallel.hpp"
 #include "sph_client/sph/particles.hpp"
 #include "sph_client/sph/tait_eos.hpp"
 #include "sph_client/sph/wendland_kernel.hpp"
@@ -740,6 +741,7 @@ TEST(Interaction, BitIdenticalWithOneTwoAndThreeThreads) {
   prm.delta_sph.form = DeltaSph::Form::fourtakas;
   update_pressure(P, prm.eos);
   const int saved = omp_get_max_threads();
+  const std::size_t saved_min = min_parallel_particles().exchange(0);  // a small case, threaded
   for (auto speed : {Speed::reference_c0, Speed::pair_mean}) {
     prm.visc_sound_speed = speed;
     omp_set_num_threads(1);
@@ -755,6 +757,7 @@ TEST(Interaction, BitIdenticalWithOneTwoAndThreeThreads) {
     }
   }
   omp_set_num_threads(saved);
+  min_parallel_particles() = saved_min;
 #endif
 }
 
