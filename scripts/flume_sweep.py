@@ -48,7 +48,7 @@ def variant(name, dp=0.02, length=4.0, layers=8, dwg=8, absorption=True, periods
             "absorption": absorption, "case": c}
 
 
-def run(v, out_dir):
+def run(v, out_dir, threads=1, log_level="warn"):
     d = os.path.join(out_dir, v["name"])
     os.makedirs(d, exist_ok=True)
     case = os.path.join(d, "case.json")
@@ -57,7 +57,7 @@ def run(v, out_dir):
     port_file = os.path.join(d, "port")
     if os.path.exists(port_file):
         os.remove(port_file)
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     broker = subprocess.Popen([os.path.join(BUILD, "server/wavebroker"), "--port", "0", "--port-file",
                                port_file, "--record", os.path.join(d, "broker.h5"), "--log-level", "info"],
                               stdout=open(os.path.join(d, "broker.log"), "w"), stderr=subprocess.STDOUT)
@@ -68,7 +68,7 @@ def run(v, out_dir):
     port = open(port_file).read().strip()
     start = time.time()
     rc = subprocess.call([os.path.join(BUILD, "sph_client/sph_client"), "--case", case, "--out", d,
-                          "--port", port, "--log-level", "warn"], env=env,
+                          "--port", port, "--log-level", log_level], env=env,
                          stdout=open(os.path.join(d, "client.log"), "w"), stderr=subprocess.STDOUT)
     wall = time.time() - start
     broker.terminate()
@@ -76,8 +76,8 @@ def run(v, out_dir):
     v = dict(v)
     v.pop("case")
     v["rc"], v["wall"] = rc, wall
-    if rc == 0:
-        v.update(metrics(os.path.join(d, "gauges.csv"), v["case_t_end"] if "case_t_end" in v else None))
+    if rc == 0 and v.get("metrics", True):
+        v.update(metrics(os.path.join(d, "gauges.csv"), None))
     return v
 
 

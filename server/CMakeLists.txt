@@ -1,6 +1,7 @@
 # server: the broker library (sessions, recording) and the wavebroker executable.
 add_library(wb_server STATIC
   accuracy_monitor.cpp
+  wave_arrival.cpp
   active_absorption.cpp
   boundary_sampler.cpp
   recorder.cpp

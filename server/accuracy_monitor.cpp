@@ -54,6 +54,7 @@ bool AccuracyMonitor::add(double t, std::span<const double> measured,
   t_last_ = t;
   for (std::size_t i = 0; i < gauges_.size(); ++i) {
     Sums& s = gauges_[i];
+    if (t < s.start) continue;
     const double m = measured[i], g = target[i];
     s.target.add(g);
     if (!std::isfinite(m)) {
@@ -71,6 +72,11 @@ bool AccuracyMonitor::add(double t, std::span<const double> measured,
   return closed;
 }
 
+void AccuracyMonitor::set_start(std::size_t i, double t) {
+  assert(i < gauges_.size());
+  gauges_[i].start = t;
+}
+
 bool AccuracyMonitor::finish() {
   if (!open_) return false;
   close();
@@ -86,6 +92,7 @@ void AccuracyMonitor::close() {
     GaugeCheck& c = last_.gauges[i];
     const double n = static_cast<double>(s.n);
     c.samples = s.n;
+    c.checks_from = s.start;
     c.non_finite = s.non_finite;
     c.rms_error = s.n ? std::sqrt(s.e2 / n) : kNaN;
     c.max_error = s.n ? s.max_e : kNaN;
@@ -113,6 +120,12 @@ std::string check_summary(const CheckWindow& w) {
   std::string out = buf;
   for (std::size_t i = 0; i < w.gauges.size(); ++i) {
     const GaugeCheck& g = w.gauges[i];
+    if (g.samples == 0 && g.non_finite == 0 && w.t_end < g.checks_from) {
+      std::snprintf(buf, sizeof buf, "; WG%zu: checked from t = %.3g s (wave arrival)", i,
+                    g.checks_from);
+      out += buf;
+      continue;
+    }
     std::snprintf(buf, sizeof buf, "; WG%zu: rms %.3g mm = %.3g h, max %.3g mm = %.3g h, K_D ", i,
                   1e3 * g.rms_error, g.rms_error / w.h, 1e3 * g.max_error, g.max_error / w.h);
     out += buf;
@@ -126,7 +139,7 @@ std::string check_summary(const CheckWindow& w) {
     out += buf;
     if (g.non_finite) out += ", " + std::to_string(g.non_finite) + " readings not finite";
   }
-  if (!w.gauges.empty()) {
+  if (!w.gauges.empty() && std::isfinite(w.reflection_in)) {
     std::snprintf(buf, sizeof buf, "; reflection at the inlet ~ %.1f %% (estimate)",
                   100.0 * w.reflection_in);
     out += buf;

@@ -17,12 +17,16 @@
 //                any generation error (phase, amplitude, SPH noise) counts as "reflected" too.
 // Errors are also reported relative to the SPH smoothing length h (h = 2 dp by default).
 // Non-finite measured values (a dry gauge) are counted and left out of every figure.
+// A gauge can be given a start time (set_start; the session uses the wave's arrival,
+// wave_arrival.hpp): its samples before it are ignored, and its window figures stay NaN with
+// samples = 0, which check_warnings does not warn about.
 //
 // Call order: construct once per session; add() once per step in time order; when it returns
 // true, last() holds the window just closed. finish() closes a partial window at the end.
 // Cost per step: a few floating-point operations per gauge, no allocation.
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,6 +41,7 @@ struct GaugeCheck {
   double H_measured = 0.0, H_target = 0.0;  ///< [m] mean zero-up-crossing heights
   std::uint32_t waves_measured = 0, waves_target = 0;
   double k_d = 0.0;  ///< H_measured / H_target [-]
+  double checks_from = 0.0;  ///< [s] the gauge's start time (set_start)
 };
 
 /// One closed window: [t_begin, t_end] are its first and last sample times [s].
@@ -55,6 +60,8 @@ class AccuracyMonitor {
   /// Measured and target eta [m] at every gauge at time t [s]. Returns true when t opened a new
   /// window, i.e. the previous one closed (then last() holds it); t itself counts in the new one.
   bool add(double t, std::span<const double> measured, std::span<const double> target);
+  /// Gauge i's samples before t [s] are ignored (default: none are).
+  void set_start(std::size_t i, double t);
   /// Closes the window in progress, if it holds any sample. Returns whether it did.
   bool finish();
   const CheckWindow& last() const { return last_; }
@@ -76,6 +83,7 @@ class AccuracyMonitor {
     std::uint64_t n = 0, non_finite = 0;
     double e2 = 0.0, e = 0.0, max_e = 0.0, target2 = 0.0;
     Crossings measured, target;
+    double start = -std::numeric_limits<double>::infinity();
   };
   void close();
 

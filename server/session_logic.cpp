@@ -6,6 +6,7 @@
 #include "common/json_fields.hpp"
 #include "common/log.hpp"
 #include "server/accuracy_monitor.hpp"
+#include "server/wave_arrival.hpp"
 #include "server/active_absorption.hpp"
 #include "server/boundary_sampler.hpp"
 #include "server/recorder.hpp"
@@ -184,6 +185,11 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
     }
     checks_ = std::make_unique<AccuracyMonitor>(s.gauge_x.size(), window,
                                                 config_.check_h_over_dp * s.dp);
+    const std::vector<double> from = check_start_times(*source_, source_description, s, window);
+    for (std::size_t i = 0; i < from.size(); ++i) checks_->set_start(i, from[i]);
+    logger("session")->info("session {}: accuracy checks every {:.4g} s, each gauge from the "
+                            "wave's arrival: t = {} s (ramp, group velocity, one window)",
+                            id_, window, nlohmann::json(from).dump());
     if (record_) record_->open_checks(window, checks_->h());
   }
 }

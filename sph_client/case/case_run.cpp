@@ -233,7 +233,7 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
         break;
       }
       if (coupling) {
-        coupling->advance(solver);
+        coupling->advance(solver, stop);
       } else {
         solver.step();
       }

@@ -1,5 +1,6 @@
 #include "sph_client/case/coupled_boundaries.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/input_error.hpp"
@@ -110,7 +111,7 @@ ZoneValues CoupledBoundaries::outlet_values(const protocol::BoundaryValues& v) c
 
 double CoupledBoundaries::coupling_time() const { return client_ ? client_->time() : 0.0; }
 
-std::size_t CoupledBoundaries::advance(Solver<2>& solver) {
+std::size_t CoupledBoundaries::advance(Solver<2>& solver, const std::atomic<bool>* stop) {
   const double t0 = client_->time();
   t_sent_ = solver.time();
   const double z_low = spec_.z_bed, z_high = params_.domain_upper[1];
@@ -122,9 +123,13 @@ std::size_t CoupledBoundaries::advance(Solver<2>& solver) {
   ob_.values(0).set_levels(t0, inlet_values(last_), t1, inlet_values(r.values));
   ob_.values(1).set_levels(t0, outlet_values(last_), t1, outlet_values(r.values));
   last_ = r.values;
+  // Sub-steps end exactly at t1: the last one is cut to what is left, so the gauges measured at
+  // the start of the next call are at the coupling time the broker takes them for.
   std::size_t steps = 0;
-  while (solver.time() < t1 - 1e-12) {
-    solver.step();
+  const double tol = 1e-12 * std::max(1.0, std::abs(t1));
+  while (solver.time() < t1 - tol) {
+    if (stop && stop->load()) break;
+    solver.step(t1 - solver.time());
     solver.edit_particles([&](Particles<2>& P, double t) { return ob_.apply(P, t).layout_changed; });
     ++steps;
   }

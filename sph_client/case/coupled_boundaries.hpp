@@ -10,15 +10,15 @@
 //     reply  = step(eta_WG)                            u_in(z), eta_in, u_out(z) at t + dt_c,
 //                                                      corrected by the broker (eqs. 15, 16)
 //     zones' values: linear in time from t to t + dt_c (ZoneValuesSource::set_levels)
-//     SPH sub-steps until t + dt_c, each followed by the zones' conversions (apply)
+//     SPH sub-steps until t + dt_c, the last one cut to end there (Solver::step(dt_limit)),
+//     each followed by the zones' conversions (apply)
 //   bye at the end.
 //
 // Coordinates. The case has the bed at z_bed and the still-water level at z_bed + depth; the
 // protocol measures z up from the still-water level (PROTOCOL.md 5.1.1) and x along the flume
 // in the case's own x, so the broker evaluates its source at the case's inlet and outlet x.
-// The last sub-step may end past t + dt_c by less than one SPH dt (the zones then hold the
-// t + dt_c values); the gauges sent with the next request are measured at that time.
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -59,8 +59,9 @@ class CoupledBoundaries {
   /// Hello/welcome; throws client::CouplingError.
   void connect(const std::string& case_name);
 
-  /// One coupling step (see the header); returns the SPH steps taken.
-  std::size_t advance(Solver<2>& solver);
+  /// One coupling step (see the header); returns the SPH steps taken. Returns early, between
+  /// two sub-steps, once *stop is set (a signal): the caller then ends the run.
+  std::size_t advance(Solver<2>& solver, const std::atomic<bool>* stop = nullptr);
 
   void bye(const std::string& reason);
 

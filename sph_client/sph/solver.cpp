@@ -4,7 +4,9 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -38,6 +40,8 @@ const SolverConfig<D>& validated(const SolverConfig<D>& c) {
           "interaction.eos: expected rho0 > 0 and gamma > 0");
   require(c.verlet_euler_every >= 0, "verlet_euler_every: expected >= 0");
   require(c.max_density_deviation > 0.0, "max_density_deviation: expected a positive number");
+  require(c.collapse_fraction >= 0.0 && c.collapse_fraction < 1.0 && c.collapse_steps > 0,
+          "collapse_fraction: expected 0 <= fraction < 1 and collapse_steps > 0");
   for (int d = 0; d < D; ++d) {
     require(std::isfinite(c.domain_lower[d]) && std::isfinite(c.domain_upper[d]) &&
                 c.domain_upper[d] > c.domain_lower[d],
@@ -99,13 +103,30 @@ double Solver<D>::choose_dt(const Rates<D>& r) const {
 }
 
 template <int D>
-double Solver<D>::step() {
-  const DtChooser<D> chooser = [this](const Rates<D>& r) { return choose_dt(r); };
+double Solver<D>::step(double dt_limit) {
+  assert(dt_limit > 0.0);
+  bool cut = false;
+  const DtChooser<D> chooser = [this, dt_limit, &cut](const Rates<D>& r) {
+    const double dt = choose_dt(r);
+    cut = dt_limit < dt;
+    return cut ? dt_limit : dt;
+  };
   const double dt = verlet_ ? verlet_->step(P_, chooser) : symplectic_->step(P_, chooser);
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
   after_step();
+  const double floor = config_.collapse_fraction * config_.interaction.h / config_.interaction.eos.c0;
+  short_steps_ = !cut && dt < floor ? short_steps_ + 1 : 0;
+  if (config_.collapse_fraction > 0.0 && short_steps_ >= config_.collapse_steps) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "time step collapsed at t = %.6g s: %zu steps in a row shorter than %.3g s "
+                  "(%.3g h/c0), the last %.3g s; the flow has blown up or particles are about to "
+                  "pass through each other (look at the last VTK snapshot)",
+                  time_, short_steps_, floor, config_.collapse_fraction, dt);
+    throw std::runtime_error(buf);
+  }
   return dt;
 }
 

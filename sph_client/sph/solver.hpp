@@ -46,6 +46,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -75,6 +76,10 @@ struct SolverConfig {
   bool exclude_out_of_domain = true;   ///< remove (and count) fluid that leaves the domain box
   /// Wall pressure correction (paper section 3.2, mDBC); off by default (plain DBC).
   WallCorrectionParams wall_correction;
+  /// Time-step collapse (see Solver::step): the CFL step is 0.2 h/c0 at rest and DualSPHysics
+  /// floors it at 0.05 h/c0; 0.002 h/c0 is 100x below the usual step. 0 = never abort.
+  double collapse_fraction = 0.002;
+  std::size_t collapse_steps = 200;
 };
 
 /// Fluid particles in trouble after the last step (they are kept, not removed).
@@ -96,8 +101,13 @@ class Solver {
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
-  /// Advances one variable time step; returns its dt [s].
-  double step();
+  /// Advances one variable time step of at most dt_limit [s] > 0 (the coupling ends its
+  /// sub-steps exactly at the next coupling time that way); returns its dt [s]. Throws
+  /// std::runtime_error when the time step has collapsed: collapse_steps steps in a row shorter
+  /// than collapse_fraction h/c0 (not counting steps cut by dt_limit), which a run does not
+  /// recover from (particles about to pass through each other, a blow-up) and would otherwise
+  /// crawl on for hours.
+  double step(double dt_limit = std::numeric_limits<double>::infinity());
 
   /// Changes the particles between steps (open boundaries, open_boundary.hpp: kinds, values,
   /// count): edit(P, time()) returns true when it added, removed or reordered particles. Then the
@@ -153,6 +163,7 @@ class Solver {
   double time_ = 0.0;
   double last_dt_ = 0.0;
   std::size_t steps_ = 0;
+  std::size_t short_steps_ = 0;  // consecutive steps under collapse_fraction h/c0
   Health health_;
   Health worst_;
   std::size_t excluded_ = 0;      // fluid particles removed for leaving the domain

@@ -117,5 +117,27 @@ TEST(AccuracyMonitor, ErrorAboveHIsWarned) {
   EXPECT_THAT(check_summary(m.last()), HasSubstr("WG0: rms 11 mm = 1.1 h"));
 }
 
+// A gauge given a start time ignores everything before it (no figures, no warnings, the summary
+// says when it starts), then is checked as any other.
+TEST(AccuracyMonitor, GaugeIsIgnoredBeforeItsStart) {
+  AccuracyMonitor m(2, kT, kH);
+  m.set_start(1, 2.0 * kT);
+  std::vector<CheckWindow> w;
+  for (int k = 0; k <= 480; ++k) {
+    const double t = k * kDt, g = wave(t);
+    // gauge 1 reads still water (an error of a whole amplitude) until its start
+    const double far = t < 2.0 * kT ? 0.0 : g;
+    if (m.add(t, std::vector{g, far}, std::vector{g, g})) w.push_back(m.last());
+  }
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_EQ(w[0].gauges[1].samples, 0u);
+  EXPECT_TRUE(std::isnan(w[0].gauges[1].rms_error));
+  EXPECT_TRUE(check_warnings(w[0]).empty());
+  EXPECT_THAT(check_summary(w[0]), HasSubstr("WG1: checked from t = 2.4 s (wave arrival)"));
+  EXPECT_EQ(w[2].gauges[1].samples, 120u);
+  EXPECT_EQ(w[2].gauges[1].rms_error, 0.0);
+  EXPECT_NEAR(w[3].gauges[1].k_d, 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace wavebroker::server

@@ -243,7 +243,7 @@ TEST(SessionAbsorption, RecordHoldsTheCorrectionsAndTheChecks) {
     Recorder rec(path);
     Driver a(absorbing_flume(), config(&rec), 1);
     Driver plain(flume(), config(&rec), 2);
-    for (int n = 0; n < 300; ++n) {  // 3 s: two whole periods of T = 1.2 s and a partial one
+    for (int n = 0; n < 500; ++n) {  // 5 s: four whole periods of T = 1.2 s and a partial one
       a.step(0.01, -0.02);
       plain.step(0.0, 0.0);
     }
@@ -253,18 +253,23 @@ TEST(SessionAbsorption, RecordHoldsTheCorrectionsAndTheChecks) {
   H5::H5File f(path, H5F_ACC_RDONLY);
   const auto du_in = read_doubles(f, "/session_000001/du_in");
   const auto du_out = read_doubles(f, "/session_000001/du_out");
-  ASSERT_EQ(du_in.size(), 300u);
-  ASSERT_EQ(du_out.size(), 300u);
+  ASSERT_EQ(du_in.size(), 500u);
+  ASSERT_EQ(du_out.size(), 500u);
   EXPECT_NEAR(du_in[123], -0.01 * kC, 1e-12);
   EXPECT_NEAR(du_out[123], -0.02 * kC, 1e-12);
   EXPECT_TRUE(f.openGroup("/session_000001").attrExists("absorption"));
   // u_in - du_in is the source's own velocity: the raw value can be recovered.
   const auto rms = read_doubles(f, "/session_000001/checks/rms_error");
   const auto t_begin = read_doubles(f, "/session_000001/checks/t_begin");
-  ASSERT_EQ(t_begin.size(), 3u);  // two whole windows and the partial one closed at bye
-  ASSERT_EQ(rms.size(), 6u);      // 3 windows x 2 gauges
-  EXPECT_NEAR(rms[0], 0.01, 1e-12);
-  EXPECT_NEAR(rms[1], 0.02, 1e-12);
+  ASSERT_EQ(t_begin.size(), 5u);  // four whole windows and the partial one closed at bye
+  ASSERT_EQ(rms.size(), 10u);     // 5 windows x 2 gauges
+  // Each gauge is checked from the wave's arrival (wave_arrival.hpp): WG_in one window after
+  // the ramp, WG_out (2 m further) after the group-velocity travel time too (t = 3.27 s).
+  EXPECT_TRUE(std::isnan(rms[0]));
+  EXPECT_TRUE(std::isnan(rms[1]));
+  EXPECT_TRUE(std::isnan(rms[3]));
+  EXPECT_NEAR(rms[2], 0.01, 1e-12);
+  EXPECT_NEAR(rms[7], 0.02, 1e-12);
   EXPECT_NEAR(t_begin[1], 1.2, 1e-9);
   double h = 0.0;
   f.openGroup("/session_000001/checks").openAttribute("h").read(H5::PredType::NATIVE_DOUBLE, &h);
@@ -272,9 +277,10 @@ TEST(SessionAbsorption, RecordHoldsTheCorrectionsAndTheChecks) {
   // The plain session: checks, but no absorption columns; a perfect match gives K_D = 1.
   EXPECT_FALSE(f.nameExists("/session_000002/du_in"));
   const auto k_d_plain = read_doubles(f, "/session_000002/checks/k_d");
-  ASSERT_EQ(k_d_plain.size(), 6u);
-  EXPECT_NEAR(k_d_plain[2], 1.0, 1e-12);
-  EXPECT_EQ(read_doubles(f, "/session_000002/checks/rms_error")[2], 0.0);
+  ASSERT_EQ(k_d_plain.size(), 10u);
+  EXPECT_NEAR(k_d_plain[6], 1.0, 1e-12);
+  EXPECT_NEAR(k_d_plain[7], 1.0, 1e-12);
+  EXPECT_EQ(read_doubles(f, "/session_000002/checks/rms_error")[7], 0.0);
   std::filesystem::remove(path);
 }
 

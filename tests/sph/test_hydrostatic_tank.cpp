@@ -20,7 +20,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "common/input_error.hpp"
@@ -280,6 +282,40 @@ TEST(HydrostaticTank, HealthCountsParticlesInTrouble) {
       EXPECT_EQ(solver.particles().size(), n);
     }
   }
+}
+
+// Solver::step(dt_limit) takes exactly the limit when it is shorter than the CFL step (the coupling
+// ends its sub-steps at the coupling time that way), and a run whose step stays far below h/c0
+// is stopped with a clear error instead of crawling on; steps cut by the limit do not count.
+TEST(HydrostaticTank, StepLimitAndTimeStepCollapse) {
+  TaitEos eos;
+  const TankFill<2> fill = small_tank(eos);
+  SolverConfig<2> cfg = tank_config(fill, eos);
+  {
+    Solver<2> solver(fill.particles, cfg);
+    const double natural = solver.step();
+    EXPECT_GT(natural, 1e-5);
+    EXPECT_EQ(solver.step(1e-5), 1e-5);
+    EXPECT_EQ(solver.time(), natural + 1e-5);
+    EXPECT_GT(solver.step(1.0), 1e-5);  // a limit above the CFL step changes nothing
+  }
+  // Every CFL step (0.2 h/c0 here) counts as short against 0.5 h/c0: the fifth one aborts.
+  cfg.collapse_fraction = 0.5;
+  cfg.collapse_steps = 5;
+  {
+    Solver<2> solver(fill.particles, cfg);
+    for (int k = 0; k < 10; ++k) solver.step(1e-7);  // cut by the limit: not counted
+    for (int k = 0; k < 4; ++k) solver.step();
+    try {
+      solver.step();
+      ADD_FAILURE() << "no collapse reported";
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("time step collapsed at t = "));
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("5 steps in a row"));
+    }
+  }
+  cfg.collapse_fraction = -1.0;
+  EXPECT_THROW(Solver<2>(fill.particles, cfg), InputError);
 }
 
 // 3-D fill: walls on the bottom and all four sides, counts and densities.
