@@ -5,7 +5,8 @@ a chart: K_D along the domain and RMS elevation error against the buffer layers 
 distance d_WG, active absorption on/off, and speed against accuracy over dp and domain length.
 
 Usage: /usr/bin/python3 scripts/flume_sweep.py build/sweep docs/validation/flume_sweep
-(after building; about 25 minutes on 2 cores; needs python3-matplotlib)
+           [--table-only | --only NAME,NAME,...]
+(after building; about 40 minutes on 2 cores; needs python3-matplotlib)
 
 Metrics over the last 4 periods of each run (t_wg in [t_end - 4 T, t_end]):
   K_D      mean zero-up-crossing wave height measured / target, at each gauge
@@ -122,12 +123,18 @@ def removed_and_particles(run_dir):
 def main():
     out_dir, docs = sys.argv[1], sys.argv[2]
     table_only = len(sys.argv) > 3 and sys.argv[3] == "--table-only"
+    only = sys.argv[4].split(",") if len(sys.argv) > 4 and sys.argv[3] == "--only" else None
     runs = [variant("base")]
     runs += [variant("no_absorption", absorption=False)]
-    runs += [variant(f"layers_{n}", layers=n) for n in (2, 4, 16)]
-    runs += [variant(f"dwg_{n}", dwg=n) for n in (2, 4, 16)]
+    runs += [variant(f"layers_{n}", layers=n) for n in (1, 2, 4, 16)]
+    runs += [variant(f"dwg_{n}", dwg=n) for n in (1, 2, 4, 16)]
     runs += [variant(f"dp{dp}_L{L}", dp=dp, length=L) for dp in (0.04, 0.025) for L in (2.0, 4.0)]
     runs += [variant("dp0.02_L2", dp=0.02, length=2.0)]
+    if only:  # a subset, e.g. the runs a table is missing: --only layers_1,dwg_1
+        runs = [v for v in runs if v["name"] in only]
+        missing = set(only) - {v["name"] for v in runs}
+        if missing:
+            raise SystemExit(f"flume_sweep.py: no run named {sorted(missing)}")
     if table_only:  # the table and chart from the runs already in out_dir (finished ones only;
         # wall time from the files' modification times: case.json written, gauges.csv last row)
         results = []

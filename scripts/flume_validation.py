@@ -6,6 +6,7 @@
            against DualSPHysics' 391 s (shared/notes/dualsphysics.md section 6). Run it alone.
   fine     dp = 0.01 m = H/10, 4 m domain (two wavelengths), n_l = 8, d_WG = 8 dp, 10 periods,
            2 threads: K_D along the domain at the paper's resolution.
+  fine_dwg16  as fine with d_WG = 16 dp = 0.16 m, the base run's gauge distance in metres.
   long     dp = 0.02 m, 4 m, 30 periods, 1 thread: mean water level drift, particle count,
            reflection (three gauges, Mansard & Funke) with active absorption.
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
@@ -37,6 +38,8 @@ def variant(mode):
         return v, 2
     if mode == "fine":
         return fs.variant("fine", dp=0.01, length=4.0, periods=10), 2
+    if mode == "fine_dwg16":  # the gauges at 0.16 m from the thresholds, as the base run's 8 dp
+        return fs.variant("fine_dwg16", dp=0.01, length=4.0, dwg=16, periods=10), 2
     if mode in ("long", "noabs"):
         v = fs.variant(mode, dp=0.02, length=4.0, periods=30 if mode == "long" else 10,
                        absorption=mode == "long")
@@ -104,8 +107,212 @@ def main():
         print(mode, "rc", r["rc"], "wall", round(r["wall"], 1), flush=True)
 
 
+def rows_of(path):
+    return list(csv.DictReader(open(path)))
+
+
+def column(rows, name):
+    return [float(r[name]) for r in rows]
+
+
+def speed_section(out_dir):
+    d = done_line(os.path.join(out_dir, "speed"))
+    if "wall" not in d:
+        return ["speed run: not finished"]
+    n = d["fluid"] + d["walls"] + d.get("buffer", 0)
+    per_s = d["wall"] / d["t"]
+    return [
+        "| run | particles | scheme | threads | simulated [s] | steps | wall [s] | steps/s | wall per simulated second [s] |",
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|",
+        f"| wavebroker sph_client, coupled flume dp 0.01 m, 5 m | {n} | Symplectic | 2 | {d['t']:.2f} | {d['steps']} | {d['wall']:.1f} | {d['steps'] / d['wall']:.1f} | {per_s:.0f} |",
+        "| DualSPHysics 5.4 Waves2D inlet flume (shared/notes/dualsphysics.md, same machine type) | 23,597-23,877 | Symplectic | 2 | 0.50 | 5,766 | 174.3 | 33.1 | 349 (the issue quotes 391) |",
+        "",
+        f"Ratio: DualSPHysics / ours = {349 / per_s:.2f} (against 349 s) and {391 / per_s:.2f} "
+        f"(against the issue's 391 s); the target was 2 (half the wall time).",
+    ]
+
+
+def kd_section(out_dir, name):
+    path = os.path.join(out_dir, name, "gauges.csv")
+    if not os.path.exists(path):
+        return [f"{name}: not run"]
+    rows = rows_of(path)
+    m = fs.metrics(path, None)
+    k = m["kd"]
+    t_end = float(rows[-1]["t_wg"])
+    return [
+        f"{name}: t = {t_end:.2f} s; K_D over the last 4 periods (zero-up-crossing heights, "
+        "measured / target):",
+        "",
+        "| gauge | WG_in | L/4 | L/2 | 3L/4 | WG_out | K_D spread | RMS η error at L/2 / H |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| K_D | " + " | ".join(f"{k[g]:.3f}" for g in ["WG_in", "G1", "G2", "G3", "WG_out"]) +
+        f" | {m['kd_min']:.3f}-{m['kd_max']:.3f} | {m['rms_mid']:.3f} |",
+    ]
+
+
+def windows(rows, t0, length):
+    """Consecutive windows [t0 + j length, t0 + (j+1) length) that lie inside the record."""
+    t_end = float(rows[-1]["t_wg"])
+    out = []
+    a = t0
+    while a + length <= t_end + 1e-9:
+        out.append([r for r in rows if a <= float(r["t_wg"]) < a + length - 1e-9])
+        a += length
+    return out
+
+
+def reflection(rows, t0, span=4):
+    """K_R = a_R / a_I from the three reflection gauges (G4..G6) over windows of `span` periods
+    from t0, for the SPH surface and, as the method's own floor, for the source's target."""
+    out = []
+    for w in windows(rows, t0, span * T):
+        t = column(w, "t_wg")
+        res = {"t0": t[0]}
+        for what in ("eta", "target"):
+            etas = [column(w, f"{what}_G{j}") for j in (4, 5, 6)]
+            a_i, a_r = mansard_funke(t, etas, REFL_X, T)
+            res[what] = (a_i, a_r, a_r / a_i)
+        out.append(res)
+    return out
+
+
+def long_section(out_dir):
+    d = os.path.join(out_dir, "long")
+    if not os.path.exists(os.path.join(d, "diagnostics.csv")):
+        return ["long: not run"]
+    diag = rows_of(os.path.join(d, "diagnostics.csv"))
+    g = rows_of(os.path.join(d, "gauges.csv"))
+    fluid = column(diag, "fluid")
+    mass = column(diag, "fluid_mass")
+    lines = [f"long: dp = 0.02 m, 4 m, 30 periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
+    # Particle count and mass after the wave has filled the domain (t >= 10 s) against the start.
+    t = column(diag, "t")
+    late = [k for k in range(len(t)) if t[k] >= 10.0]
+    if late:
+        f_dev = max(abs(fluid[k] / fluid[0] - 1) for k in late)
+        m_dev = max(abs(mass[k] / mass[0] - 1) for k in late)
+        lines.append(f"- fluid particles: {int(fluid[0])} at t = 0, {int(min(fluid[k] for k in late))}-"
+                     f"{int(max(fluid[k] for k in late))} for t >= 10 s: largest deviation "
+                     f"{100 * f_dev:.2f} % (target 1 %); fluid mass {100 * m_dev:.2f} %.")
+    lines.append(f"- removed for leaving the domain box (not through the outlet): "
+                 f"{int(float(diag[-1]['excluded']))}.")
+    text = open(os.path.join(d, "client.log")).read()
+    m = re.search(r"open boundaries: inflow .*", text)
+    if m:
+        lines.append(f"- zone totals (client log): {m.group(0)}")
+    # Mean water level per period at each gauge, against the target's mean.
+    lines += ["", "Mean water level drift per period, measured - target mean [mm] (dp/2 = 10 mm):", "",
+              "| period from t [s] | WG_in | L/4 | L/2 | 3L/4 | WG_out |", "|---:|---:|---:|---:|---:|---:|"]
+    worst = 0.0
+    for w in windows(g, 4 * T, T):
+        if not w:
+            continue
+        vals = []
+        for name in ["WG_in", "G1", "G2", "G3", "WG_out"]:
+            e = [float(r["eta_" + name]) - float(r["target_" + name]) for r in w]
+            e = [x for x in e if not math.isnan(x)]
+            vals.append(1e3 * sum(e) / len(e) if e else float("nan"))
+        worst = max([worst] + [abs(v) for v in vals if not math.isnan(v)])
+        lines.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(f"{v:+.2f}" for v in vals) + " |")
+    lines += ["", f"Largest |drift| of a period mean: {worst:.2f} mm (target under dp/2 = 10 mm).", ""]
+    lines += kd_section(out_dir, "long")
+    return lines
+
+
+def reflection_section(out_dir):
+    lines = ["Reflection coefficient K_R = a_R / a_I (first harmonic, Mansard & Funke three-gauge "
+             f"method, gauges at x = {REFL_X} m, windows of 4 periods); the same analysis of the "
+             "source's own target η at those gauges is the method's floor (a progressive wave, "
+             "K_R = 0 exactly in theory).", "",
+             "| run | window from t [s] | a_I [mm] | a_R [mm] | K_R SPH | K_R of the target |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for name, t0 in (("long", 7.2), ("noabs", 7.2)):
+        path = os.path.join(out_dir, name, "gauges.csv")
+        if not os.path.exists(path):
+            lines.append(f"| {name} | not run | | | | |")
+            continue
+        for r in reflection(rows_of(path), t0):
+            a_i, a_r, k_r = r["eta"]
+            lines.append(f"| {name} ({'with' if name == 'long' else 'without'} absorption) | "
+                         f"{r['t0']:.1f} | {1e3 * a_i:.1f} | {1e3 * a_r:.1f} | {k_r:.3f} | "
+                         f"{r['target'][2]:.4f} |")
+    return lines
+
+
+def sweep_rows(path):
+    """Rows of a table written by flume_sweep.py (ours, committed): name -> dict."""
+    out = {}
+    if not os.path.exists(path):
+        return out
+    for line in open(path):
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) < 15 or cells[0] in ("run", "---") or cells[0].startswith("---"):
+            continue
+        try:
+            out[cells[0]] = {"dp": float(cells[1]), "length": float(cells[2]), "wall": float(cells[8]),
+                             "kd": [float(c) for c in cells[9:14]], "rms": float(cells[14])}
+        except ValueError:  # a failed or unfinished run
+            continue
+    return out
+
+
+def chart(out_dir, docs):
+    """Speed against accuracy over dp and domain length: core-seconds per simulated second
+    (1-thread runs two at a time: wall; the 2-thread run alone: 2 x wall) against the RMS eta
+    error at mid-domain, K_D spread in the labels; the Pareto front marked."""
+    pts = []
+    here = os.path.dirname(docs)
+    rows = sweep_rows(os.path.join(here, "flume_sweep.md"))
+    rows.update(sweep_rows(os.path.join(here, "flume_sweep_additions.md")))
+    for name, r in rows.items():
+        if name.startswith("dp") or name == "base":
+            pts.append((r["wall"] / (10 * T), r["rms"], r["dp"], r["length"], min(r["kd"]), max(r["kd"]), "1 thread"))
+    fine = os.path.join(out_dir, "fine.json")
+    if os.path.exists(fine):
+        j = json.load(open(fine))
+        if j.get("rc") == 0:
+            pts.append((2 * j["wall"] / (10 * T), j["rms_mid"], 0.01, 4.0, j["kd_min"], j["kd_max"], "2 threads"))
+    if not pts:
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    front = sorted(pts)
+    pareto, best = [], float("inf")
+    for p in front:
+        if p[1] < best:
+            pareto.append(p)
+            best = p[1]
+    for p in pts:
+        ax.plot(p[0], p[1], "o" if p[3] == 4.0 else "s", color="C0" if p[6] == "1 thread" else "C1")
+        ax.annotate(f"dp {p[2]:g}, {p[3]:g} m\nK_D {p[4]:.2f}-{p[5]:.2f}", (p[0], p[1]), fontsize=7,
+                    xytext=(4, 4), textcoords="offset points")
+    ax.plot([p[0] for p in pareto], [p[1] for p in pareto], "--", color="grey", label="Pareto front")
+    ax.set_xscale("log")
+    ax.set_xlabel("core-seconds per simulated second (log)")
+    ax.set_ylabel("RMS η error at mid-domain / H (last 4 of 10 periods)")
+    ax.set_title("Coupled empty flume: speed against accuracy (circles 4 m, squares 2 m)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(here, "flume_speed_accuracy.png"), dpi=110)
+
+
 def report(out_dir, docs):
-    print("report: not written yet", out_dir, docs)
+    chart(out_dir, docs)
+    parts = ["# Coupled empty flume: long validations", "",
+             "Generated by `scripts/flume_validation.py` (see its docstring for the runs); "
+             "discussion in docs/validation/open_boundaries.md.", "",
+             "## Speed against DualSPHysics' own inlet flume", ""] + speed_section(out_dir)
+    parts += ["", "## K_D at dp = H/10 (0.01 m), two wavelengths", ""] + kd_section(out_dir, "fine")
+    parts += ["", "## 30 periods at dp = 0.02 m", ""] + long_section(out_dir)
+    parts += ["", "## Reflection with and without active absorption", ""] + reflection_section(out_dir)
+    text = "\n".join(parts) + "\n"
+    with open(docs + ".md", "w") as f:
+        f.write(text)
+    print(text)
 
 
 if __name__ == "__main__":

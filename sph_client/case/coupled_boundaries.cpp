@@ -89,6 +89,12 @@ void CoupledBoundaries::connect(const std::string& case_name) {
                          w.session_id, w.broker, w.source.dump(), spec_.inlet_x, spec_.outlet_x,
                          scene_.inlet.z.size(), nlohmann::json(scene_.gauge_x).dump(), spec_.dt,
                          spec_.absorption ? "on" : "off");
+  for (const char* key : {"T", "Tp"}) {
+    if (w.source.contains(key) && w.source[key].is_number() && w.source[key].get<double>() > 0.0) {
+      balance_.every = w.source[key].get<double>();
+      break;
+    }
+  }
   ob_.values(0) = ZoneValuesSource(inlet_values(last_));
   ob_.values(1) = ZoneValuesSource(outlet_values(last_));
 }
@@ -133,7 +139,49 @@ std::size_t CoupledBoundaries::advance(Solver<2>& solver, const std::atomic<bool
     solver.edit_particles([&](Particles<2>& P, double t) { return ob_.apply(P, t).layout_changed; });
     ++steps;
   }
+  report_balance(solver);
   return steps;
+}
+
+void CoupledBoundaries::report_balance(const Solver<2>& solver) {
+  const Particles<2>& P = solver.particles();
+  const auto fluid = [&](std::size_t& n, double& mass, double& volume) {
+    n = 0;
+    mass = volume = 0.0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      if (P.kind[i] != ParticleKind::fluid) continue;
+      ++n;
+      mass += P.mass[i];
+      volume += P.mass[i] / P.rho[i];
+    }
+  };
+  std::size_t n = 0;
+  double mass = 0.0, volume = 0.0;
+  if (!balance_.started) {
+    fluid(balance_.fluid0, balance_.mass0, volume);
+    balance_.started = true;
+    balance_.next = solver.time() + balance_.every;
+    return;
+  }
+  if (solver.time() < balance_.next - 1e-9) return;
+  balance_.next += balance_.every;
+  fluid(n, mass, volume);
+  const OpenBoundaryCounts& now = ob_.totals();
+  const OpenBoundaryCounts& was = balance_.totals;
+  const std::size_t excluded = solver.health().excluded;
+  const auto pct = [](double a, double b) { return b > 0.0 ? 100.0 * (a / b - 1.0) : 0.0; };
+  const bool trouble = now.lost > was.lost || excluded > balance_.excluded;
+  auto* log = logger("client").get();
+  log->log(trouble ? spdlog::level::warn : spdlog::level::info,
+           "balance at t = {:.3f} s: {} fluid particles ({:+.2f} % of the start), mass {:.5g} kg/m "
+           "({:+.2f} %), volume {:.5g} m^2; over the last {:.4g} s: inflow {}, outflow {}, "
+           "created {}, removed {}, lost {}, left the domain {}",
+           solver.time(), n, pct(static_cast<double>(n), static_cast<double>(balance_.fluid0)),
+           mass, pct(mass, balance_.mass0), volume, balance_.every, now.inflow - was.inflow,
+           now.outflow - was.outflow, now.created - was.created, now.removed - was.removed,
+           now.lost - was.lost, excluded - balance_.excluded);
+  balance_.totals = now;
+  balance_.excluded = excluded;
 }
 
 void CoupledBoundaries::bye(const std::string& reason) {

@@ -78,6 +78,10 @@ class CoupledBoundaries {
 
  private:
   ZoneValues inlet_values(const protocol::BoundaryValues& v) const;
+  /// Once per balance period (the source's T or Tp, else 1 s): a log line with the fluid count,
+  /// mass and volume against the start and the zones' flows since the last line; a warning when
+  /// fluid was lost (a particle that skipped a zone) or left the domain box.
+  void report_balance(const Solver<2>& solver);
   ZoneValues outlet_values(const protocol::BoundaryValues& v) const;
 
   CouplingSpec spec_;
@@ -90,6 +94,13 @@ class CoupledBoundaries {
   double t_sent_ = kNaN;                   // SPH time they were measured at [s]
   std::uint64_t session_ = 0, absorbed_ = 0;
   std::vector<std::string> names_;
+  struct Balance {
+    double every = 1.0, next = 0.0;  // [s]
+    bool started = false;
+    std::size_t fluid0 = 0, excluded = 0;
+    double mass0 = 0.0;
+    OpenBoundaryCounts totals;  // zone totals at the last line
+  } balance_;
 };
 
 }  // namespace wavebroker::sph

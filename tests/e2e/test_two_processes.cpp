@@ -37,8 +37,10 @@ pid_t spawn(const std::vector<std::string>& args) {
   return pid;
 }
 
-/// Runs to completion with stdout (and stderr) written to `out`; returns the exit code.
-int run_to_file(const std::vector<std::string>& args, const std::string& out);
+/// Runs to completion with stdout (and, with_stderr, stderr too) written to `out`; returns the
+/// exit code.
+int run_to_file(const std::vector<std::string>& args, const std::string& out,
+                bool with_stderr = false);
 
 int wait_exit(pid_t pid) {
   int status = 0;
@@ -46,13 +48,14 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-int run_to_file(const std::vector<std::string>& args, const std::string& out) {
+int run_to_file(const std::vector<std::string>& args, const std::string& out, bool with_stderr) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (with_stderr) posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
   EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
@@ -253,9 +256,21 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
       "output": {"gauges_every": 0.02, "diagnostics_every": 0.1, "progress_every": 0}})";
   }
   const fs::path out = dir / "out";
-  EXPECT_EQ(wait_exit(spawn({SPH_CLIENT_EXE, "--case", case_path, "--out", out.string(), "--port",
-                             std::to_string(port), "--log-level", "warn"})),
+  const std::string log = (dir / "client.log").string();
+  EXPECT_EQ(run_to_file({SPH_CLIENT_EXE, "--case", case_path, "--out", out.string(), "--port",
+                         std::to_string(port), "--log-level", "info"},
+                        log, true),
             0);
+  // Once per period of the source (T = 1.2 s) the client logs its fluid balance; nothing lost.
+  const std::string text = slurp(log);
+  std::size_t balances = 0;
+  for (std::size_t at = text.find("balance at t = "); at != std::string::npos;
+       at = text.find("balance at t = ", at + 1)) {
+    ++balances;
+    const std::string line = text.substr(at, text.find('\n', at) - at);
+    EXPECT_NE(line.find("lost 0, left the domain 0"), std::string::npos) << line;
+  }
+  EXPECT_EQ(balances, 4u) << text;  // t = 1.2, 2.4, 3.6, 4.8 s
   // Tolerances: measured 0.102 H at WG_in, 0.063 H at x = 1 m, 0.065 H at WG_out (this run is
   // deterministic: the solver is bit-identical across thread counts); about twice that.
   constexpr double kH = 0.1, TOL_IN = 0.2, TOL_MID = 0.15;
