@@ -26,7 +26,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import flume_sweep as fs  # noqa: E402
 
-T, H, D = fs.T, fs.H, 0.4
+T, H = fs.T, fs.H
 REFL_X = [1.6, 1.8, 2.1]  # Mansard & Funke: x12 = 0.10 L, x13 = 0.26 L (L = 1.94 m)
 
 
@@ -40,9 +40,9 @@ def variant(mode):
         return fs.variant("fine", dp=0.01, length=4.0, periods=10), 2
     if mode == "fine_dwg16":  # the gauges at 0.16 m from the thresholds, as the base run's 8 dp
         return fs.variant("fine_dwg16", dp=0.01, length=4.0, dwg=16, periods=10), 2
-    if mode in ("long", "noabs"):
-        v = fs.variant(mode, dp=0.02, length=4.0, periods=30 if mode == "long" else 10,
-                       absorption=mode == "long")
+    if mode in ("long", "noabs", "long_fixed"):
+        v = fs.variant(mode, dp=0.02, length=4.0, periods=10 if mode == "noabs" else 30,
+                       absorption=mode != "noabs")
         v["case"]["coupling"]["gauges_x"] += REFL_X
         v["case"]["output"]["diagnostics_every"] = 0.05
         return v, 1
@@ -65,7 +65,7 @@ def done_line(run_dir):
     return out
 
 
-def mansard_funke(t, etas, xs, period):
+def mansard_funke(t, etas, xs, period, wavelength):
     """Incident and reflected amplitudes of the wave of `period` from three gauges (Mansard &
     Funke 1980: least squares over the three complex Fourier amplitudes at the wave frequency)."""
     import numpy as np
@@ -79,19 +79,11 @@ def mansard_funke(t, etas, xs, period):
         tt = t[keep]
         # complex amplitude at w: eta = Re(A e^{-i w t})
         amps.append(2 * np.mean((e - e.mean()) * np.exp(1j * w * tt)))
-    k = wavenumber(period, D)
+    k = 2 * math.pi / wavelength  # the source's own (Stokes 5th: 1.99 m, linear theory 1.95)
     # eta_p = a_I e^{i k x_p} + a_R e^{-i k x_p} (with the e^{-i w t} convention above)
     M = np.array([[np.exp(1j * k * x), np.exp(-1j * k * x)] for x in xs])
     sol, *_ = np.linalg.lstsq(M, np.array(amps), rcond=None)
     return abs(sol[0]), abs(sol[1])
-
-
-def wavenumber(period, depth, g=9.81):
-    w = 2 * math.pi / period
-    k = w * w / g
-    for _ in range(50):
-        k = w * w / (g * math.tanh(k * depth))
-    return k
 
 
 def main():
@@ -156,13 +148,18 @@ def windows(rows, t0, length):
     t_end = float(rows[-1]["t_wg"])
     out = []
     a = t0
-    while a + length <= t_end + 1e-9:
+    while a + length <= t_end + 0.02:  # the last sample is one gauge interval before the end
         out.append([r for r in rows if a <= float(r["t_wg"]) < a + length - 1e-9])
         a += length
     return out
 
 
-def reflection(rows, t0, span=4):
+def source_wavelength(run_dir):
+    m = re.search(r'"wavelength":([0-9.eE+-]+)', open(os.path.join(run_dir, "client.log")).read())
+    return float(m.group(1))
+
+
+def reflection(rows, t0, wavelength, span=4):
     """K_R = a_R / a_I from the three reflection gauges (G4..G6) over windows of `span` periods
     from t0, for the SPH surface and, as the method's own floor, for the source's target."""
     out = []
@@ -171,7 +168,7 @@ def reflection(rows, t0, span=4):
         res = {"t0": t[0]}
         for what in ("eta", "target"):
             etas = [column(w, f"{what}_G{j}") for j in (4, 5, 6)]
-            a_i, a_r = mansard_funke(t, etas, REFL_X, T)
+            a_i, a_r = mansard_funke(t, etas, REFL_X, T, wavelength)
             res[what] = (a_i, a_r, a_r / a_i)
         out.append(res)
     return out
@@ -232,7 +229,7 @@ def reflection_section(out_dir):
         if not os.path.exists(path):
             lines.append(f"| {name} | not run | | | | |")
             continue
-        for r in reflection(rows_of(path), t0):
+        for r in reflection(rows_of(path), t0, source_wavelength(os.path.join(out_dir, name))):
             a_i, a_r, k_r = r["eta"]
             lines.append(f"| {name} ({'with' if name == 'long' else 'without'} absorption) | "
                          f"{r['t0']:.1f} | {1e3 * a_i:.1f} | {1e3 * a_r:.1f} | {k_r:.3f} | "

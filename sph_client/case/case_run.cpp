@@ -296,9 +296,10 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   if (coupling) {
     const auto& c = coupling->zones().totals();
     log->info("open boundaries: inflow {} ({:.4g} kg/m), outflow {} ({:.4g} kg/m), created {}, "
-              "removed {}, lost {}; {} coupling steps corrected by active absorption",
+              "removed {}, lost {}, replacements skipped (site occupied) {}; {} coupling steps "
+              "corrected by active absorption",
               c.inflow, c.inflow_kg, c.outflow, c.outflow_kg, c.created, c.removed, c.lost,
-              coupling->absorbed_steps());
+              c.skipped, coupling->absorbed_steps());
   }
 
   sum.t_end = solver.time();

@@ -175,10 +175,11 @@ void CoupledBoundaries::report_balance(const Solver<2>& solver) {
   log->log(trouble ? spdlog::level::warn : spdlog::level::info,
            "balance at t = {:.3f} s: {} fluid particles ({:+.2f} % of the start), mass {:.5g} kg/m "
            "({:+.2f} %), volume {:.5g} m^2; over the last {:.4g} s: inflow {}, outflow {}, "
-           "created {}, removed {}, lost {}, left the domain {}",
+           "created {}, skipped {}, removed {}, lost {}, left the domain {}",
            solver.time(), n, pct(static_cast<double>(n), static_cast<double>(balance_.fluid0)),
            mass, pct(mass, balance_.mass0), volume, balance_.every, now.inflow - was.inflow,
-           now.outflow - was.outflow, now.created - was.created, now.removed - was.removed,
+           now.outflow - was.outflow, now.created - was.created, now.skipped - was.skipped,
+           now.removed - was.removed,
            now.lost - was.lost, excluded - balance_.excluded);
   balance_.totals = now;
   balance_.excluded = excluded;

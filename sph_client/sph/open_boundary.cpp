@@ -59,6 +59,7 @@ void OpenBoundaryCounts::add(const OpenBoundaryCounts& o) {
   created += o.created;
   removed += o.removed;
   lost += o.lost;
+  skipped += o.skipped;
   inflow_kg += o.inflow_kg;
   outflow_kg += o.outflow_kg;
   created_kg += o.created_kg;
@@ -171,24 +172,28 @@ void OpenBoundaries<D>::set_values(Particles<D>& P, const CellList<D>& cells,
 }
 
 template <int D>
+bool OpenBoundaries<D>::occupied(const Particles<D>& P, const CellList<D>& cells,
+                                 std::size_t n_listed, const Vec<D>& site) const {
+  const double r_hole = prm_.hole_radius_dp * prm_.dp;
+  bool found = false;
+  cells.for_each_near(site, r_hole, [&](std::size_t, const Vec<D>&, double) { found = true; });
+  for (std::size_t j = n_listed; j < P.size() && !found; ++j) {
+    found = (P.pos[j] - site).squaredNorm() < r_hole * r_hole;
+  }
+  return found;
+}
+
+template <int D>
 void OpenBoundaries<D>::refill_zones(Particles<D>& P, const CellList<D>& cells,
                                      std::vector<std::size_t>& zone_idx,
                                      const std::vector<double>& z_s, double min_depth_dp,
                                      std::vector<OpenBoundaryCounts>& counts) const {
-  const double r_hole = prm_.hole_radius_dp * prm_.dp;
   const double m = prm_.mass();
-  const std::size_t n_listed = P.size();  // the particles the cell list knows
+  const std::size_t n_listed = cells.size();  // the particles the cell list knows
   for (std::size_t k = 0; k < zones_.size(); ++k) {
     const BufferZone<D>& z = zones_[k];
     for (const Vec<D>& site : z.lattice_sites(z_s[k], min_depth_dp * prm_.dp)) {
-      bool occupied = false;
-      cells.for_each_near(site, r_hole, [&](std::size_t, const Vec<D>&, double) {
-        occupied = true;
-      });
-      for (std::size_t j = n_listed; j < P.size() && !occupied; ++j) {
-        occupied = (P.pos[j] - site).squaredNorm() < r_hole * r_hole;
-      }
-      if (occupied) continue;
+      if (occupied(P, cells, n_listed, site)) continue;
       P.add(site, Vec<D>::Zero(), prm_.eos.rho0, m, z.kind());
       zone_idx.push_back(k);
       ++counts[k].created;
@@ -311,18 +316,29 @@ OpenBoundaryStep OpenBoundaries<D>::apply(Particles<D>& P, double t) {
     }
     zone_idx.resize(w);
   }
+  // One cell list on the compacted particles serves the replacements, the refill (both check
+  // their own new particles by hand) and the values (the ghost nodes read fluid only).
+  cells_.build(P.pos);
+  const std::size_t n_listed = P.size();
   const double m = prm_.mass();
   for (const Replacement& r : replacements) {
     if (!(r.x[D - 1] < out.z_surface[r.zone])) continue;
+    // A replacement goes where a particle already is when the flow has reversed within the
+    // zone (the zone's particles came back one zone width): creating it anyway stacked buffer
+    // particles on top of each other, 89 -> 136 in an inlet zone of 89 sites over 18 periods,
+    // and their conversion fed the fluid more mass than left it (+6 % in 30 periods, then a
+    // time-step collapse). An occupied site, as for the refill, gets none.
+    if (occupied(P, cells_, n_listed, r.x)) {
+      ++out.zone[r.zone].skipped;
+      continue;
+    }
     P.add(r.x, Vec<D>::Zero(), prm_.eos.rho0, m, zones_[r.zone].kind());
     zone_idx.push_back(r.zone);
     ++out.zone[r.zone].created;
     out.zone[r.zone].created_kg += m;
   }
 
-  // 5. Refill; 6. values. One cell list on the compacted particles serves both: the refill
-  // checks its own new particles by hand, the ghost nodes read fluid particles only.
-  cells_.build(P.pos);
+  // 5. Refill; 6. values.
   if (prm_.refill) refill_zones(P, cells_, zone_idx, out.z_surface, prm_.refill_margin_dp, out.zone);
   set_values(P, cells_, zone_idx, v, out.z_surface, out.extrapolation);
 

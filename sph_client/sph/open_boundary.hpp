@@ -30,7 +30,11 @@
 //                                      the mass-threshold gauge) + surface_fit (extrapolated;
 //                                      DualSPHysics' calculated zsurf, its gauge 2h inside)
 //   3. buffer particles above z_s are removed (removed); replacements above z_s are not made.
-//   4. the arrays are compacted and the replacements appended (Particles::for_each_field).
+//   4. the arrays are compacted and the replacements appended (Particles::for_each_field),
+//      except where a particle of any kind lies within hole_radius of the replacement's site
+//      (skipped): after a flow reversal inside the zone its particles are back there, and a
+//      replacement on top of one stacks buffer particles (their conversion then feeds the fluid
+//      more mass than leaves it).
 //   5. refill: at every lattice site of a zone below z_s (at least refill_margin from the
 //      threshold) with no particle of any kind within hole_radius, a buffer particle is created
 //      (created): a new row when the surface rises, a gap left by an uneven outflow.
@@ -124,6 +128,7 @@ struct OpenBoundaryCounts {
   std::size_t created = 0;  ///< new buffer particles (replacements and refill)
   std::size_t removed = 0;  ///< buffer particles deleted (domain edge, above the surface)
   std::size_t lost = 0;     ///< fluid particles deleted (skipped a zone within one step)
+  std::size_t skipped = 0;  ///< replacements not created: their site was occupied (no mass)
   double inflow_kg = 0.0, outflow_kg = 0.0, created_kg = 0.0, removed_kg = 0.0, lost_kg = 0.0;
 
   void add(const OpenBoundaryCounts& o);
@@ -196,6 +201,10 @@ class OpenBoundaries {
                   const std::vector<std::size_t>& zone_idx, const std::vector<ZoneValues>& v,
                   const std::vector<double>& z_s, ExtrapolationCounts& ex) const;
   // Step 5: appends buffer particles at the free sites; returns how many per zone.
+  /// Whether a particle lies within hole_radius_dp dp of site: the first n_listed particles
+  /// through the cell list, those added after it by hand.
+  bool occupied(const Particles<D>& P, const CellList<D>& cells, std::size_t n_listed,
+                const Vec<D>& site) const;
   void refill_zones(Particles<D>& P, const CellList<D>& cells, std::vector<std::size_t>& zone_idx,
                     const std::vector<double>& z_s, double min_depth_dp,
                     std::vector<OpenBoundaryCounts>& counts) const;

@@ -261,6 +261,35 @@ TEST(OpenBoundaryConversion, HandMadeParticlesFollowTheRules) {
   EXPECT_EQ(ob.totals().inflow, 2u);
 }
 
+// After a flow reversal inside a zone its particles come back to where the replacements of those
+// that crossed would go: a replacement on an occupied site (any particle within hole_radius) is
+// skipped and counted, so buffer particles never stack (the 30-period flume gained 6 % of fluid
+// mass and collapsed that way); a free site still gets its replacement.
+TEST(OpenBoundaryConversion, ReplacementOnAnOccupiedSiteIsSkipped) {
+  Channel ch;
+  ch.dp = 0.1;
+  OpenBoundaryParams<2> prm = ch.ob_params();
+  prm.refill = false;
+  OpenBoundaries<2> ob(prm);
+  ob.add_zone(ch.zone(ParticleKind::inlet), ZoneValuesSource(ZoneValues{
+                                                VelocityProfile::uniform(0.3), 0.0}));
+  const double m = kRho0 * ch.dp * ch.dp;
+  Particles<2> P;
+  // 0 and 1 cross the threshold; their replacements go to x - W = -0.79 and -0.78. Particle 2
+  // lies 0.5 dp from the second site (within hole_radius = 0.8 dp): that one is skipped.
+  P.add(Vec<2>(0.01, 0.05), Vec<2>(0.3, 0.0), kRho0, m, ParticleKind::inlet);
+  P.add(Vec<2>(0.02, 0.15), Vec<2>(0.3, 0.0), kRho0, m, ParticleKind::inlet);
+  P.add(Vec<2>(-0.78 + 0.05, 0.15), Vec<2>(0.3, 0.0), kRho0, m, ParticleKind::inlet);
+  const OpenBoundaryStep s = ob.apply(P, 0.0);
+  EXPECT_EQ(s.counts.inflow, 2u);
+  EXPECT_EQ(s.counts.created, 1u);
+  EXPECT_EQ(s.counts.skipped, 1u);
+  EXPECT_EQ(ob.totals().skipped, 1u);
+  ASSERT_EQ(P.size(), 4u);
+  EXPECT_NEAR(P.pos[3].x(), 0.01 - 0.8, 1e-15);
+  EXPECT_EQ(P.pos[3].y(), 0.05);
+}
+
 // ---- (5) outlet extrapolation ----------------------------------------------------------------
 
 TEST(OpenBoundaryExtrapolation, HydrostaticOutletDensityIsReproduced) {
