@@ -7,6 +7,7 @@
   fine     dp = 0.01 m = H/10, 4 m domain (two wavelengths), n_l = 8, d_WG = 8 dp, 10 periods,
            2 threads: K_D along the domain at the paper's resolution.
   fine_dwg16  as fine with d_WG = 16 dp = 0.16 m, the base run's gauge distance in metres.
+  long_fixed  the same after the fix of occupied replacement sites (open_boundary.hpp, step 4).
   long     dp = 0.02 m, 4 m, 30 periods, 1 thread: mean water level drift, particle count,
            reflection (three gauges, Mansard & Funke) with active absorption.
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
@@ -174,15 +175,15 @@ def reflection(rows, t0, wavelength, span=4):
     return out
 
 
-def long_section(out_dir):
-    d = os.path.join(out_dir, "long")
+def long_section(out_dir, name="long"):
+    d = os.path.join(out_dir, name)
     if not os.path.exists(os.path.join(d, "diagnostics.csv")):
-        return ["long: not run"]
+        return [f"{name}: not run"]
     diag = rows_of(os.path.join(d, "diagnostics.csv"))
     g = rows_of(os.path.join(d, "gauges.csv"))
     fluid = column(diag, "fluid")
     mass = column(diag, "fluid_mass")
-    lines = [f"long: dp = 0.02 m, 4 m, 30 periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
+    lines = [f"{name}: dp = 0.02 m, 4 m, 30 periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
     # Particle count and mass after the wave has filled the domain (t >= 10 s) against the start.
     t = column(diag, "t")
     late = [k for k in range(len(t)) if t[k] >= 10.0]
@@ -213,7 +214,7 @@ def long_section(out_dir):
         worst = max([worst] + [abs(v) for v in vals if not math.isnan(v)])
         lines.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(f"{v:+.2f}" for v in vals) + " |")
     lines += ["", f"Largest |drift| of a period mean: {worst:.2f} mm (target under dp/2 = 10 mm).", ""]
-    lines += kd_section(out_dir, "long")
+    lines += kd_section(out_dir, name)
     return lines
 
 
@@ -224,14 +225,14 @@ def reflection_section(out_dir):
              "K_R = 0 exactly in theory).", "",
              "| run | window from t [s] | a_I [mm] | a_R [mm] | K_R SPH | K_R of the target |",
              "|---|---:|---:|---:|---:|---:|"]
-    for name, t0 in (("long", 7.2), ("noabs", 7.2)):
+    for name, t0 in (("long", 7.2), ("long_fixed", 7.2), ("noabs", 7.2)):
         path = os.path.join(out_dir, name, "gauges.csv")
         if not os.path.exists(path):
             lines.append(f"| {name} | not run | | | | |")
             continue
         for r in reflection(rows_of(path), t0, source_wavelength(os.path.join(out_dir, name))):
             a_i, a_r, k_r = r["eta"]
-            lines.append(f"| {name} ({'with' if name == 'long' else 'without'} absorption) | "
+            lines.append(f"| {name} ({'without' if name == 'noabs' else 'with'} absorption) | "
                          f"{r['t0']:.1f} | {1e3 * a_i:.1f} | {1e3 * a_r:.1f} | {k_r:.3f} | "
                          f"{r['target'][2]:.4f} |")
     return lines
@@ -282,10 +283,12 @@ def chart(out_dir, docs):
         if p[1] < best:
             pareto.append(p)
             best = p[1]
-    for p in pts:
+    for i, p in enumerate(sorted(pts)):
         ax.plot(p[0], p[1], "o" if p[3] == 4.0 else "s", color="C0" if p[6] == "1 thread" else "C1")
         ax.annotate(f"dp {p[2]:g}, {p[3]:g} m\nK_D {p[4]:.2f}-{p[5]:.2f}", (p[0], p[1]), fontsize=7,
-                    xytext=(4, 4), textcoords="offset points")
+                    xytext=(4, 4 if i % 2 == 0 else -20), textcoords="offset points")
+    ax.plot([], [], "o", color="C0", label="1 thread, runs sharing the cores")
+    ax.plot([], [], "o", color="C1", label="2 threads alone (2 x wall)")
     ax.plot([p[0] for p in pareto], [p[1] for p in pareto], "--", color="grey", label="Pareto front")
     ax.set_xscale("log")
     ax.set_xlabel("core-seconds per simulated second (log)")
@@ -304,7 +307,10 @@ def report(out_dir, docs):
              "discussion in docs/validation/open_boundaries.md.", "",
              "## Speed against DualSPHysics' own inlet flume", ""] + speed_section(out_dir)
     parts += ["", "## K_D at dp = H/10 (0.01 m), two wavelengths", ""] + kd_section(out_dir, "fine")
-    parts += ["", "## 30 periods at dp = 0.02 m", ""] + long_section(out_dir)
+    parts += ["", "## 30 periods at dp = 0.02 m, before the replacement fix", ""]
+    parts += long_section(out_dir, "long")
+    parts += ["", "## 30 periods at dp = 0.02 m, with occupied replacement sites skipped", ""]
+    parts += long_section(out_dir, "long_fixed")
     parts += ["", "## Reflection with and without active absorption", ""] + reflection_section(out_dir)
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
