@@ -84,6 +84,11 @@ BoundaryLine line_from(const json& j, const std::string& path) {
 json absorption_json(const AbsorptionSettings& a) {
   json j = {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time}};
   if (a.start_time) j["start_time"] = *a.start_time;
+  switch (a.gain) {
+    case AbsorptionGain::shallow_water: j["gain"] = "shallow_water"; break;
+    case AbsorptionGain::piston: j["gain"] = "piston"; break;
+    case AbsorptionGain::given: j["gain"] = a.gain_value; break;
+  }
   return j;
 }
 
@@ -96,12 +101,25 @@ bool boolean_or(const JsonFields& f, const json& obj, const char* key, bool fall
 
 AbsorptionSettings absorption_from(const json& j, const std::string& path) {
   JsonFields f(j, path);
-  f.only({"inlet", "outlet", "filter_time", "start_time"});
+  f.only({"inlet", "outlet", "filter_time", "start_time", "gain"});
   AbsorptionSettings a;
   a.inlet = boolean_or(f, j, "inlet", true);
   a.outlet = boolean_or(f, j, "outlet", true);
   a.filter_time = f.number_or("filter_time", 0.0);
   if (f.has("start_time")) a.start_time = f.number("start_time");
+  if (f.has("gain")) {
+    const json& g = j.at("gain");
+    if (g.is_number()) {
+      a.gain = AbsorptionGain::given;
+      a.gain_value = f.number("gain");
+    } else if (g == "shallow_water") {
+      a.gain = AbsorptionGain::shallow_water;
+    } else if (g == "piston") {
+      a.gain = AbsorptionGain::piston;
+    } else {
+      f.fail("gain", "expected \"shallow_water\", \"piston\" or a number [1/s]");
+    }
+  }
   return a;
 }
 
@@ -141,6 +159,10 @@ std::uint32_t read_count(ByteReader& r, const char* what) {
 }
 
 }  // namespace
+
+AbsorptionSettings absorption_settings_from(const json& j, const std::string& path) {
+  return absorption_from(j, path);
+}
 
 // ---- hello -------------------------------------------------------------------------------
 
@@ -406,6 +428,10 @@ void check_absorption(const AbsorptionSettings& a, std::size_t n_gauge) {
   if (!std::isfinite(a.filter_time) || a.filter_time < 0.0) {
     throw ProtocolError(ErrorCode::bad_scene, key + "filter_time = " + std::to_string(a.filter_time) +
                                                   " s must be finite and >= 0 (0: no filter)");
+  }
+  if (a.gain == AbsorptionGain::given && !(std::isfinite(a.gain_value) && a.gain_value > 0.0)) {
+    throw ProtocolError(ErrorCode::bad_scene, key + "gain = " + std::to_string(a.gain_value) +
+                                                  " 1/s must be finite and > 0");
   }
   if (a.start_time && !std::isfinite(*a.start_time)) {
     throw ProtocolError(ErrorCode::bad_scene, key + "start_time is not finite");

@@ -28,11 +28,20 @@ struct BoundaryLine {
 
 /// hello.scene.absorption: active absorption at the open boundaries (paper eqs. 15-16), done by
 /// the broker from the measured gauges WG_in = gauge_x[0] and WG_out = gauge_x[1].
+/// The factor G [1/s] of eqs. 15-16 (u corrected by G times the elevation error).
+enum class AbsorptionGain : std::uint8_t {
+  shallow_water,  ///< G = sqrt(g/d), the paper's eqs. 15-16
+  piston,         ///< G = omega (sinh 2kd + 2kd) / (4 sinh^2 kd) at the source's period
+  given,          ///< G = AbsorptionSettings::gain_value
+};
+
 struct AbsorptionSettings {
   bool inlet = true;                  ///< correct u_in (eq. 15); needs gauge_x[0]
   bool outlet = true;                 ///< correct u_out (eq. 16); needs gauge_x[1]
   double filter_time = 0.0;           ///< [s] first-order low-pass time constant; 0: no filter
   std::optional<double> start_time;   ///< [s] no correction before; absent: while the source ramps
+  AbsorptionGain gain = AbsorptionGain::shallow_water;
+  double gain_value = 0.0;            ///< [1/s] G for AbsorptionGain::given
 };
 
 /// What the SPH client tells the broker about its domain in the hello.

@@ -5,16 +5,25 @@
            own inlet-wave flume), 2 threads, 0.5 s simulated: wall time per simulated second
            against DualSPHysics' 391 s (shared/notes/dualsphysics.md section 6). Run it alone.
   fine     dp = 0.01 m = H/10, 4 m domain (two wavelengths), n_l = 8, d_WG = 8 dp, 10 periods,
-           2 threads: K_D along the domain at the paper's resolution.
+           2 threads: K_D along the domain at the paper's resolution (the example's physics:
+           alpha = 0.005, plain DBC bed).
+  fine_mdbc  as fine with the bed's wall correction (mDBC, paper section 3.2).
   fine_dwg16  as fine with d_WG = 16 dp = 0.16 m, the base run's gauge distance in metres.
-  long_fixed  the same after the fix of occupied replacement sites (open_boundary.hpp, step 4).
   long     dp = 0.02 m, 4 m, 30 periods, 1 thread: mean water level drift, particle count,
            reflection (three gauges, Mansard & Funke) with active absorption.
+  long_mdbc  as long with the bed's wall correction.
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
+  visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
+           alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
+           the piston gain of server/active_absorption.hpp), with the reflection gauges:
+           visc_a0.01 (the paper's alpha), visc_a0.01_piston, visc_a0.005,
+           visc_a0.01_cs10, visc_a0.005_cs10, visc_a0.002_cs10 (all with the bed's wall
+           correction, as the example had then), visc_a0.005_dbc (the example now).
 
 Usage: /usr/bin/python3 scripts/flume_validation.py OUT_DIR MODE [MODE ...]
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report docs/validation/flume_long
-Each mode leaves OUT_DIR/<name>/ (case, logs, gauges.csv, diagnostics.csv, broker.h5) and
+FLUME_THREADS=N overrides a mode's thread count. Each mode leaves OUT_DIR/<name>/ (case, logs,
+gauges.csv, diagnostics.csv, broker.h5) and
 OUT_DIR/<name>.json (wall time, exit code); --report reads what is there and writes the tables.
 """
 import csv
@@ -29,6 +38,14 @@ import flume_sweep as fs  # noqa: E402
 
 T, H = fs.T, fs.H
 REFL_X = [1.6, 1.8, 2.1]  # Mansard & Funke: x12 = 0.10 L, x13 = 0.26 L (L = 1.94 m)
+# visc_* modes: alpha, coefsound, absorption gain, bed wall correction (mDBC)
+VISC = {"visc_a0.01": (0.01, 20, "shallow_water", True),
+        "visc_a0.01_piston": (0.01, 20, "piston", True),
+        "visc_a0.005": (0.005, 20, "shallow_water", True),
+        "visc_a0.01_cs10": (0.01, 10, "shallow_water", True),
+        "visc_a0.005_cs10": (0.005, 10, "shallow_water", True),
+        "visc_a0.002_cs10": (0.002, 10, "shallow_water", True),
+        "visc_a0.005_dbc": (0.005, 20, "shallow_water", False)}
 
 
 def variant(mode):
@@ -41,11 +58,25 @@ def variant(mode):
         return fs.variant("fine", dp=0.01, length=4.0, periods=10), 2
     if mode == "fine_dwg16":  # the gauges at 0.16 m from the thresholds, as the base run's 8 dp
         return fs.variant("fine_dwg16", dp=0.01, length=4.0, dwg=16, periods=10), 2
-    if mode in ("long", "noabs", "long_fixed"):
+    if mode == "fine_mdbc":  # as fine with the bed's wall correction (mDBC)
+        v = fs.variant(mode, dp=0.01, length=4.0, periods=10)
+        v["case"]["physics"]["wall_correction"] = True
+        return v, 2
+    if mode in ("long", "noabs", "long_mdbc"):
         v = fs.variant(mode, dp=0.02, length=4.0, periods=10 if mode == "noabs" else 30,
                        absorption=mode != "noabs")
+        if mode == "long_mdbc":
+            v["case"]["physics"]["wall_correction"] = True
         v["case"]["coupling"]["gauges_x"] += REFL_X
         v["case"]["output"]["diagnostics_every"] = 0.05
+        return v, 1
+    if mode in VISC:
+        alpha, coefsound, gain, wall_correction = VISC[mode]
+        v = fs.variant(mode, dp=0.02, length=4.0, periods=10)
+        v["case"]["physics"].update(viscosity_alpha=alpha, coefsound=coefsound,
+                                    wall_correction=wall_correction)
+        v["case"]["coupling"]["absorption"]["gain"] = gain
+        v["case"]["coupling"]["gauges_x"] += REFL_X
         return v, 1
     raise SystemExit(f"flume_validation.py: unknown mode {mode!r}")
 
@@ -93,7 +124,9 @@ def main():
         return report(out_dir, sys.argv[3])
     for mode in sys.argv[2:]:
         v, threads = variant(mode)
+        threads = int(os.environ.get("FLUME_THREADS", threads))  # e.g. 1 to run two modes side by side
         r = fs.run(v, out_dir, threads=threads, log_level="info")
+        r["threads"] = threads
         r["threads"] = threads
         with open(os.path.join(out_dir, mode + ".json"), "w") as f:
             json.dump(r, f, indent=1)
@@ -207,8 +240,8 @@ def long_section(out_dir, name="long"):
         if not w:
             continue
         vals = []
-        for name in ["WG_in", "G1", "G2", "G3", "WG_out"]:
-            e = [float(r["eta_" + name]) - float(r["target_" + name]) for r in w]
+        for g_name in ["WG_in", "G1", "G2", "G3", "WG_out"]:
+            e = [float(r["eta_" + g_name]) - float(r["target_" + g_name]) for r in w]
             e = [x for x in e if not math.isnan(x)]
             vals.append(1e3 * sum(e) / len(e) if e else float("nan"))
         worst = max([worst] + [abs(v) for v in vals if not math.isnan(v)])
@@ -225,7 +258,7 @@ def reflection_section(out_dir):
              "K_R = 0 exactly in theory).", "",
              "| run | window from t [s] | a_I [mm] | a_R [mm] | K_R SPH | K_R of the target |",
              "|---|---:|---:|---:|---:|---:|"]
-    for name, t0 in (("long", 7.2), ("long_fixed", 7.2), ("noabs", 7.2)):
+    for name, t0 in (("long", 7.2), ("long_mdbc", 7.2), ("noabs", 7.2)):
         path = os.path.join(out_dir, name, "gauges.csv")
         if not os.path.exists(path):
             lines.append(f"| {name} | not run | | | | |")
@@ -235,6 +268,36 @@ def reflection_section(out_dir):
             lines.append(f"| {name} ({'without' if name == 'noabs' else 'with'} absorption) | "
                          f"{r['t0']:.1f} | {1e3 * a_i:.1f} | {1e3 * a_r:.1f} | {k_r:.3f} | "
                          f"{r['target'][2]:.4f} |")
+    return lines
+
+
+def visc_section(out_dir):
+    """The visc_* runs side by side: K_D, RMS eta error at L/2, reflection, fluid balance."""
+    lines = ["dp = 0.02 m, 4 m, 10 periods, 1 thread each, two runs at a time (wall times are "
+             "per core and comparable within the table); K_D and RMS over the last 4 periods, "
+             "K_R over t = 7.2-12 s; fluid: the last balance line (t = 10.8 s) against the start.", "",
+             "| run | α | coefsound | absorption gain | bed | wall [s] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out "
+             "| RMS η error at L/2 / H | K_R | fluid at 10.8 s | removed for leaving the domain box |",
+             "|---|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, (alpha, coefsound, gain, wall_correction) in VISC.items():
+        d = os.path.join(out_dir, name)
+        bed = "mDBC" if wall_correction else "DBC"
+        if not os.path.exists(os.path.join(d, "gauges.csv")):
+            lines.append(f"| {name} | {alpha} | {coefsound} | {gain} | {bed} | not run | | | | | | | | | |")
+            continue
+        log = open(os.path.join(d, "client.log")).read()
+        done = done_line(d)
+        if "wall" not in done:
+            lines.append(f"| {name} | {alpha} | {coefsound} | {gain} | {bed} | not finished | | | | | | | | | |")
+            continue
+        m = fs.metrics(os.path.join(d, "gauges.csv"), None)
+        k_r = reflection(rows_of(os.path.join(d, "gauges.csv")), 7.2, source_wavelength(d))[0]["eta"][2]
+        balance = re.findall(r"balance at t = [0-9.]+ s: \d+ fluid particles \(([^)]*) of the start\)", log)
+        removed = re.search(r"(\d+) removed for leaving the domain", log)
+        lines.append(f"| {name} | {alpha} | {coefsound} | {gain} | {bed} | {done.get('wall', float('nan')):.0f} | " +
+                     " | ".join(f"{m['kd'][g]:.3f}" for g in ["WG_in", "G1", "G2", "G3", "WG_out"]) +
+                     f" | {m['rms_mid']:.3f} | {100 * k_r:.1f} % | {balance[-1] if balance else '?'} | "
+                     f"{removed.group(1) if removed else '?'} |")
     return lines
 
 
@@ -270,7 +333,9 @@ def chart(out_dir, docs):
     if os.path.exists(fine):
         j = json.load(open(fine))
         if j.get("rc") == 0:
-            pts.append((2 * j["wall"] / (10 * T), j["rms_mid"], 0.01, 4.0, j["kd_min"], j["kd_max"], "2 threads"))
+            threads = j.get("threads", 2)
+            pts.append((threads * j["wall"] / (10 * T), j["rms_mid"], 0.01, 4.0, j["kd_min"], j["kd_max"],
+                        "1 thread" if threads == 1 else "2 threads"))
     if not pts:
         return
     import matplotlib
@@ -285,7 +350,8 @@ def chart(out_dir, docs):
             best = p[1]
     for i, p in enumerate(sorted(pts)):
         ax.plot(p[0], p[1], "o" if p[3] == 4.0 else "s", color="C0" if p[6] == "1 thread" else "C1")
-        ax.annotate(f"dp {p[2]:g}, {p[3]:g} m\nK_D {p[4]:.2f}-{p[5]:.2f}", (p[0], p[1]), fontsize=7,
+        alpha = "α 0.005" if p[2] == 0.01 else "α 0.01"  # the sweeps ran before alpha was halved
+        ax.annotate(f"dp {p[2]:g}, {p[3]:g} m, {alpha}\nK_D {p[4]:.2f}-{p[5]:.2f}", (p[0], p[1]), fontsize=7,
                     xytext=(4, 4 if i % 2 == 0 else -20), textcoords="offset points")
     ax.plot([], [], "o", color="C0", label="1 thread, runs sharing the cores")
     ax.plot([], [], "o", color="C1", label="2 threads alone (2 x wall)")
@@ -306,11 +372,15 @@ def report(out_dir, docs):
              "Generated by `scripts/flume_validation.py` (see its docstring for the runs); "
              "discussion in docs/validation/open_boundaries.md.", "",
              "## Speed against DualSPHysics' own inlet flume", ""] + speed_section(out_dir)
-    parts += ["", "## K_D at dp = H/10 (0.01 m), two wavelengths", ""] + kd_section(out_dir, "fine")
-    parts += ["", "## 30 periods at dp = 0.02 m, before the replacement fix", ""]
+    parts += ["", "## Artificial viscosity, sound speed and absorption gain at dp = 0.02 m", ""]
+    parts += visc_section(out_dir)
+    parts += ["", "## K_D at dp = H/10 (0.01 m), two wavelengths, α = 0.005, plain DBC bed", ""]
+    parts += kd_section(out_dir, "fine")
+    parts += ["", "## The same with the bed's wall correction (mDBC)", ""] + kd_section(out_dir, "fine_mdbc")
+    parts += ["", "## 30 periods at dp = 0.02 m, α = 0.005, plain DBC bed", ""]
     parts += long_section(out_dir, "long")
-    parts += ["", "## 30 periods at dp = 0.02 m, with occupied replacement sites skipped", ""]
-    parts += long_section(out_dir, "long_fixed")
+    parts += ["", "## 30 periods with the bed's wall correction (mDBC)", ""]
+    parts += long_section(out_dir, "long_mdbc")
     parts += ["", "## Reflection with and without active absorption", ""] + reflection_section(out_dir)
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:

@@ -2,6 +2,9 @@
 
 #include <cassert>
 #include <cmath>
+#include <numbers>
+
+#include "wave_sources/dispersion.hpp"
 
 namespace wavebroker::server {
 
@@ -11,10 +14,26 @@ double ActiveAbsorption::LowPass::update(double e, double dt, double tau) {
   return value;
 }
 
+double piston_absorption_gain(double omega, double depth, double g) {
+  const double kd = waves::solve_dispersion(omega, depth, g) * depth;
+  if (kd > 300.0) return 0.5 * omega;  // deep water: (sinh 2kd + 2kd) / (4 sinh^2 kd) -> 1/2
+  const double s = std::sinh(kd);
+  return omega * (std::sinh(2.0 * kd) + 2.0 * kd) / (4.0 * s * s);
+}
+
 ActiveAbsorption::ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g,
-                                   double depth, int direction)
+                                   double depth, int direction, double period)
     : settings_(settings), c_(std::sqrt(g / depth)), sign_(direction < 0 ? -1.0 : 1.0) {
   assert(g > 0.0 && depth > 0.0);
+  using protocol::AbsorptionGain;
+  if (settings.gain == AbsorptionGain::given) c_ = settings.gain_value;
+  if (settings.gain == AbsorptionGain::piston) {
+    if (period > 0.0 && std::isfinite(period)) {
+      c_ = piston_absorption_gain(2.0 * std::numbers::pi / period, depth, g);
+    } else {
+      piston_without_period_ = true;
+    }
+  }
 }
 
 ActiveAbsorption::Correction ActiveAbsorption::correct(double t, double dt,

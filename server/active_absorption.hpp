@@ -1,10 +1,23 @@
 #pragma once
 // Active absorption at the open boundaries (Verbrugghe et al. 2019, section 4, eqs. 15-16): the
-// velocities the broker serves are corrected by the shallow-water celerity times the difference
-// between the elevation the client measured at its gauges and the source's own elevation there.
+// velocities the broker serves are corrected by a gain G times the difference between the
+// elevation the client measured at its gauges and the source's own elevation there.
 //
-//   u_in (z, t) = u_1(z, t) - [eta_WG,in   - eta_AWAS,in ] sqrt(g/d)     (eq. 15)
-//   u_out(z, t) = u_2(z, t) - [eta_AWAS,out - eta_WG,out ] sqrt(g/d)     (eq. 16)
+//   u_in (z, t) = u_1(z, t) - [eta_WG,in   - eta_AWAS,in ] G     (eq. 15)
+//   u_out(z, t) = u_2(z, t) - [eta_AWAS,out - eta_WG,out ] G     (eq. 16)
+//
+// Gain. The paper's G = sqrt(g/d) is the shallow-water one. A buffer zone that moves the whole
+// water column with one velocity is a piston, and linear piston theory (Dean & Dalrymple 1991,
+// eq. 6.21: H/S = 4 sinh^2 kd / (sinh 2kd + 2kd)) says which uniform velocity amplitude U
+// absorbs a wave of amplitude a exactly: U / a = omega (sinh 2kd + 2kd) / (4 sinh^2 kd) (the
+// "piston" gain, at the source's period). It tends to sqrt(g/d) as kd -> 0 and to omega / 2 in
+// deep water; at the paper's flume (d = 0.4 m, T = 1.2 s, linear kd = 1.30) it is 4.22 1/s
+// against sqrt(g/d) = 4.95 1/s, so the shallow-water gain over-corrects by 17 % and, for a
+// uniform error wave, reflects (1.17 - 1) / (1.17 + 1) = 8 % of it. Measured in that flume
+// (docs/validation/open_boundaries.md), the piston gain did not lower the reflection (6.5 %
+// against 5.7 % with sqrt(g/d)): something else limits it there. Without a period (a source without "T" or "Tp") the
+// piston gain falls back to sqrt(g/d). The gain is fixed at the session's start: a swapped-in
+// source of another period keeps it.
 //
 // u_1, u_2 [m/s]: the source's velocity at the inlet and outlet levels; eta_WG [m]: measured at
 // WG_in = gauge_x[0] and WG_out = gauge_x[1]; eta_AWAS [m]: the source at the same gauges; g
@@ -50,9 +63,10 @@ class ActiveAbsorption {
     bool applied = false;  ///< some boundary was corrected (the reply's absorption flag)
   };
 
-  /// g [m/s^2], depth d [m]; direction +1 when the outlet lies downstream (+x) of the inlet.
+  /// g [m/s^2], depth d [m]; direction +1 when the outlet lies downstream (+x) of the inlet;
+  /// period [s] of the source for the piston gain (0: unknown, then sqrt(g/d)).
   ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g, double depth,
-                   int direction = +1);
+                   int direction = +1, double period = 0.0);
 
   /// eta_gauge: measured at time t (the request); eta_awas: the source at the same gauges and
   /// the same t; dt: [s] since the previous call (the request's dt); source_ramping: whether the
@@ -64,7 +78,9 @@ class ActiveAbsorption {
 
   std::uint64_t corrected_steps() const { return corrected_; }
   std::uint64_t skipped_non_finite() const { return skipped_; }  ///< boundary-steps skipped
-  double celerity() const { return c_; }                          ///< sqrt(g/d) [1/s]
+  double gain() const { return c_; }  ///< G [1/s]
+  /// Whether the piston gain was asked for but no period was known (G = sqrt(g/d) then).
+  bool piston_without_period() const { return piston_without_period_; }
   const protocol::AbsorptionSettings& settings() const { return settings_; }
 
  private:
@@ -75,10 +91,15 @@ class ActiveAbsorption {
   };
 
   protocol::AbsorptionSettings settings_;
-  double c_;              ///< sqrt(g/d) [1/s]: eqs. 15-16's factor
+  bool piston_without_period_ = false;
+  double c_;              ///< G [1/s]: eqs. 15-16's factor
   double sign_;           ///< +1 / -1 from the flume's direction
   LowPass in_, out_;
   std::uint64_t corrected_ = 0, skipped_ = 0;
 };
+
+/// The piston gain omega (sinh 2kd + 2kd) / (4 sinh^2 kd) [1/s] for angular frequency omega
+/// [rad/s], depth d [m], gravity g [m/s^2] (k from the linear dispersion relation).
+double piston_absorption_gain(double omega, double depth, double g);
 
 }  // namespace wavebroker::server

@@ -53,7 +53,10 @@ nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint6
 
 nlohmann::json absorption_json(const protocol::AbsorptionSettings& a) {
   return {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time},
-          {"start_time", a.start_time ? nlohmann::json(*a.start_time) : nlohmann::json("after ramp")}};
+          {"start_time", a.start_time ? nlohmann::json(*a.start_time) : nlohmann::json("after ramp")},
+          {"gain", a.gain == protocol::AbsorptionGain::given ? nlohmann::json(a.gain_value)
+                   : a.gain == protocol::AbsorptionGain::piston ? nlohmann::json("piston")
+                                                                 : nlohmann::json("shallow_water")}};
 }
 
 // With absorption a NaN gauge reading means "no water at the gauge" and is let through (the
@@ -169,19 +172,26 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
   const protocol::Scene& s = hello_.scene;
   if (s.absorption) {
     const int direction = s.outlet.x >= s.inlet.x ? +1 : -1;
-    absorption_ = std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction);
-    const nlohmann::json a = absorption_json(*s.absorption);
+    const double period = source_period(source_description);
+    absorption_ =
+        std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction, period);
+    nlohmann::json a = absorption_json(*s.absorption);
+    a["gain_per_s"] = absorption_->gain();
     if (record_) record_->open_absorption(a);
-    logger("session")->info("session {}: active absorption (eqs. 15-16) {}, sqrt(g/d) = {:.4g} 1/s",
-                            id_, a.dump(), absorption_->celerity());
+    logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s "
+                            "(sqrt(g/d) = {:.4g} 1/s)",
+                            id_, a.dump(), absorption_->gain(), std::sqrt(s.g / s.depth));
+    if (absorption_->piston_without_period()) {
+      logger("session")->warn("session {}: absorption gain \"piston\" needs the source's period "
+                              "(\"T\" or \"Tp\"), which {} has none of: using sqrt(g/d)",
+                              id_, source_description.dump());
+    }
   }
   if (!s.gauge_x.empty()) {
     double window = config_.check_window;
     if (!(window > 0.0)) {
-      const auto& d = source_description;
-      window = d.contains("T") && d["T"].is_number()     ? d["T"].get<double>()
-               : d.contains("Tp") && d["Tp"].is_number() ? d["Tp"].get<double>()
-                                                         : 1.0;
+      const double period = source_period(source_description);
+      window = period > 0.0 ? period : 1.0;
     }
     checks_ = std::make_unique<AccuracyMonitor>(s.gauge_x.size(), window,
                                                 config_.check_h_over_dp * s.dp);
@@ -343,6 +353,7 @@ nlohmann::json SessionLogic::status() const {
                           {"sessions", config_.live_sessions ? config_.live_sessions() : 1}};
   if (absorption_) {
     reply["absorption"] = absorption_json(absorption_->settings());
+    reply["absorption"]["gain_per_s"] = absorption_->gain();
     reply["absorption"]["corrected_steps"] = absorption_->corrected_steps();
     reply["absorption"]["skipped_non_finite"] = absorption_->skipped_non_finite();
   }

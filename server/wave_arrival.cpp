@@ -20,16 +20,20 @@ double ramp_end(const waves::WaveSource& source) {
   return hi;
 }
 
-double group_velocity(const nlohmann::json& description, double depth, double g) {
-  const double shallow = std::sqrt(g * depth);
-  double period = 0.0;
+double source_period(const nlohmann::json& description) {
   for (const char* key : {"T", "Tp"}) {
     if (description.contains(key) && description[key].is_number()) {
-      period = description[key].get<double>();
-      break;
+      const double period = description[key].get<double>();
+      return period > 0.0 && std::isfinite(period) ? period : 0.0;
     }
   }
-  if (!(period > 0.0 && std::isfinite(period))) return shallow;
+  return 0.0;
+}
+
+double group_velocity(const nlohmann::json& description, double depth, double g) {
+  const double shallow = std::sqrt(g * depth);
+  const double period = source_period(description);
+  if (period == 0.0) return shallow;
   const double omega = 2.0 * std::numbers::pi / period;
   const double k = waves::solve_dispersion(omega, depth, g);
   const double kd2 = 2.0 * k * depth;

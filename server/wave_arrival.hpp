@@ -24,6 +24,9 @@ namespace wavebroker::server {
 /// End of the source's ramp [s]: 0 when it does not ramp at t = 0; at most 1e4 s.
 double ramp_end(const waves::WaveSource& source);
 
+/// The source's period [s] from its description ("T", else "Tp"); 0 when it has none usable.
+double source_period(const nlohmann::json& description);
+
 /// Linear group velocity [m/s] of the period in `description` ("T", else "Tp") in depth d [m];
 /// sqrt(g d) when the description has no usable period.
 double group_velocity(const nlohmann::json& description, double depth, double g);

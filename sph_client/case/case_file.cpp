@@ -7,6 +7,7 @@
 
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
+#include "protocol/codec.hpp"
 
 namespace wavebroker::sph {
 
@@ -339,15 +340,12 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
     }
     if (k.has("absorption")) {
       const JsonFields a(k.object("absorption"), k.path("absorption"));
-      a.only({"inlet", "outlet", "filter_time", "start_time"});
-      protocol::AbsorptionSettings s;
-      for (const char* key : {"inlet", "outlet"}) {
-        if (!a.has(key)) continue;
-        if (!a.any(key).is_boolean()) a.fail(key, "expected true or false");
-        (std::string(key) == "inlet" ? s.inlet : s.outlet) = a.any(key).get<bool>();
+      const protocol::AbsorptionSettings s =
+          protocol::absorption_settings_from(k.object("absorption"), k.path("absorption"));
+      if (!(s.filter_time >= 0.0)) a.fail("filter_time", "expected a number >= 0 [s]");
+      if (s.gain == protocol::AbsorptionGain::given && !(s.gain_value > 0.0)) {
+        a.fail("gain", "expected a positive number [1/s]");
       }
-      s.filter_time = non_negative_or(a, "filter_time", 0.0);
-      if (a.has("start_time")) s.start_time = a.number("start_time");
       cp.absorption = s;
     }
   }

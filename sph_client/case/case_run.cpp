@@ -241,9 +241,12 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
       const Health& h = solver.health();
       if (h.left_domain > reported.left_domain || h.bad_density > reported.bad_density ||
           h.excluded > reported.excluded) {
+        const Vec<2>& at = solver.last_excluded_at();
         log->warn("t = {:.4f} s: {} fluid particles removed so far for leaving the domain box "
-                  "({:.4g} kg/m), {} with a bad density (kept), {} out of the box (kept)",
-                  solver.time(), h.excluded, solver.excluded_mass(), h.bad_density, h.left_domain);
+                  "({:.4g} kg/m; the last at x = {:.4g} m, z = {:.4g} m), {} with a bad density "
+                  "(kept), {} out of the box (kept)",
+                  solver.time(), h.excluded, solver.excluded_mass(), at[0], at[1], h.bad_density,
+                  h.left_domain);
         reported = h;
         if (spec.stop_on_lost) {
           sum.stopped_early = true;

@@ -168,20 +168,27 @@ void CoupledBoundaries::report_balance(const Solver<2>& solver) {
   fluid(n, mass, volume);
   const OpenBoundaryCounts& now = ob_.totals();
   const OpenBoundaryCounts& was = balance_.totals;
+  const OpenBoundaryCounts& in_now = ob_.zone_totals(0);  // zones added in this order above
+  const OpenBoundaryCounts& out_now = ob_.zone_totals(1);
   const std::size_t excluded = solver.health().excluded;
   const auto pct = [](double a, double b) { return b > 0.0 ? 100.0 * (a / b - 1.0) : 0.0; };
   const bool trouble = now.lost > was.lost || excluded > balance_.excluded;
   auto* log = logger("client").get();
   log->log(trouble ? spdlog::level::warn : spdlog::level::info,
            "balance at t = {:.3f} s: {} fluid particles ({:+.2f} % of the start), mass {:.5g} kg/m "
-           "({:+.2f} %), volume {:.5g} m^2; over the last {:.4g} s: inflow {}, outflow {}, "
-           "created {}, skipped {}, removed {}, lost {}, left the domain {}",
+           "({:+.2f} %), volume {:.5g} m^2; over the last {:.4g} s: inflow {}, outflow {} "
+           "(inlet {} in / {} out, outlet {} in / {} out), created {}, skipped {}, removed {}, "
+           "lost {}, left the domain {}",
            solver.time(), n, pct(static_cast<double>(n), static_cast<double>(balance_.fluid0)),
            mass, pct(mass, balance_.mass0), volume, balance_.every, now.inflow - was.inflow,
-           now.outflow - was.outflow, now.created - was.created, now.skipped - was.skipped,
-           now.removed - was.removed,
-           now.lost - was.lost, excluded - balance_.excluded);
+           now.outflow - was.outflow, in_now.inflow - balance_.inlet.inflow,
+           in_now.outflow - balance_.inlet.outflow, out_now.inflow - balance_.outlet.inflow,
+           out_now.outflow - balance_.outlet.outflow, now.created - was.created,
+           now.skipped - was.skipped, now.removed - was.removed, now.lost - was.lost,
+           excluded - balance_.excluded);
   balance_.totals = now;
+  balance_.inlet = in_now;
+  balance_.outlet = out_now;
   balance_.excluded = excluded;
 }
 

@@ -99,7 +99,8 @@ class CoupledBoundaries {
     bool started = false;
     std::size_t fluid0 = 0, excluded = 0;
     double mass0 = 0.0;
-    OpenBoundaryCounts totals;  // zone totals at the last line
+    OpenBoundaryCounts totals;         // all zones' totals at the last line
+    OpenBoundaryCounts inlet, outlet;  // each zone's totals at the last line
   } balance_;
 };
 

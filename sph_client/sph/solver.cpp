@@ -168,6 +168,7 @@ void Solver<D>::exclude_lost_fluid() {
       keep[i] = 0;
       ++excluded_;
       excluded_mass_ += P_.mass[i];
+      last_excluded_at_ = P_.pos[i];
     }
   }
   for (std::size_t i = 0; i < n; ++i) kept += keep[i];

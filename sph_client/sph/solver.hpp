@@ -132,6 +132,8 @@ class Solver {
   const Health& worst_health() const { return worst_; }
   /// Mass of the fluid particles removed for leaving the domain [kg] (per metre in 2-D).
   double excluded_mass() const { return excluded_mass_; }
+  /// Where the last fluid particle removed for leaving the domain was (zero before any).
+  const Vec<D>& last_excluded_at() const { return last_excluded_at_; }
   /// Rate evaluations so far (2 per Symplectic step, 1 per Verlet step).
   std::size_t rate_evaluations() const;
   /// Counts of the wall correction at the last rate evaluation (all zero when it is off).
@@ -168,6 +170,7 @@ class Solver {
   Health worst_;
   std::size_t excluded_ = 0;      // fluid particles removed for leaving the domain
   double excluded_mass_ = 0.0;    // their mass [kg]
+  Vec<D> last_excluded_at_ = Vec<D>::Zero();  // position of the last one [m]
   WallCorrectionStats wall_stats_;
 };
 

@@ -239,15 +239,16 @@ double rms_error(const std::string& csv, const std::string& name, double t0, dou
 // The coupled SPH flume end to end (the open-boundary issue): the real SPH solver with an inlet
 // and an outlet fed by the broker's default wave (Stokes 5th, H = 0.1 m, T = 1.2 s, d = 0.4 m,
 // 2-period ramp) with active absorption, a 2 m domain (one wavelength) at a coarse dp = 0.025 m
-// (H/dp = 4), 5 s. The gauges must follow the target wave once it has arrived.
+// (H/dp = 4), 5 s, with the example's physics (alpha = 0.005, plain DBC bed). The gauges must
+// follow the target wave once it has arrived.
 TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
   start_broker();
   const std::string case_path = (dir / "flume.json").string();
   {
     std::ofstream f(case_path);
     f << R"({"name": "flume_e2e", "dp": 0.025,
-      "physics": {"coefsound": 20, "visco_bound_factor": 0, "delta_sph_form": "fourtakas",
-                  "wall_correction": true},
+      "physics": {"coefsound": 20, "viscosity_alpha": 0.005, "visco_bound_factor": 0,
+                  "delta_sph_form": "fourtakas", "wall_correction": false},
       "time": {"t_end": 5.0},
       "geometry": {"fluid": [{"shape": "box", "lower": [0, 0], "upper": [2, 0.4]}],
                    "walls": [{"shape": "line", "points": [[-0.4, 0], [2.4, 0]], "layers": 4}]},
@@ -271,8 +272,9 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
     EXPECT_NE(line.find("lost 0, left the domain 0"), std::string::npos) << line;
   }
   EXPECT_EQ(balances, 4u) << text;  // t = 1.2, 2.4, 3.6, 4.8 s
-  // Tolerances: measured 0.102 H at WG_in, 0.063 H at x = 1 m, 0.065 H at WG_out (this run is
-  // deterministic: the solver is bit-identical across thread counts); about twice that.
+  // Tolerances: measured 0.108 H at WG_in, 0.055 H at x = 1 m, 0.065 H at WG_out (0.102, 0.063,
+  // 0.065 with alpha = 0.01 and the bed's wall correction; the run is deterministic: the solver
+  // is bit-identical across thread counts); about twice that.
   constexpr double kH = 0.1, TOL_IN = 0.2, TOL_MID = 0.15;
   int n_in = 0, n_mid = 0, n_out = 0;
   const std::string csv = (out / "gauges.csv").string();

@@ -37,7 +37,43 @@ TEST(ActiveAbsorption, InletMeasuredAboveTargetLowersUInByEq15) {
   EXPECT_NEAR(l.u_in[2], 0.3 - 0.01 * kC, 1e-15);  // uniform over depth
   EXPECT_EQ(c.du_out, 0.0);
   EXPECT_EQ(l.u_out, (std::vector{-0.1, 0.0}));
-  EXPECT_NEAR(a.celerity(), 4.95227, 1e-5);
+  EXPECT_NEAR(a.gain(), 4.95227, 1e-5);
+}
+
+// The piston gain omega (sinh 2kd + 2kd) / (4 sinh^2 kd) against independent figures: Biesel's
+// piston transfer H/S = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd) (Dean & Dalrymple eq. 6.21) gives
+// U / a = omega / (H/S); its shallow limit is eq. 15's sqrt(g/d), its deep limit omega / 2.
+TEST(ActiveAbsorption, PistonGainMatchesLinearPistonTheoryAndItsLimits) {
+  const double omega = 2.0 * std::acos(-1.0) / 1.2;
+  // kd = 1.2980 for T = 1.2 s, d = 0.4 m (linear dispersion, computed separately).
+  const double kd = 1.2980124358624179;
+  const double biesel = 2.0 * (std::cosh(2.0 * kd) - 1.0) / (std::sinh(2.0 * kd) + 2.0 * kd);
+  EXPECT_NEAR(piston_absorption_gain(omega, kD, kG), omega / biesel, 1e-9);
+  EXPECT_NEAR(piston_absorption_gain(omega, kD, kG), 4.22343, 1e-5);
+  // T = 200 s in 0.4 m: kd = 0.006; the gain is sqrt(g/d) to O((kd)^2).
+  EXPECT_NEAR(piston_absorption_gain(2.0 * std::acos(-1.0) / 200.0, kD, kG) / kC, 1.0, 1e-4);
+  // T = 0.5 s in 40 m: kd = 640.
+  const double w_deep = 2.0 * std::acos(-1.0) / 0.5;
+  EXPECT_NEAR(piston_absorption_gain(w_deep, 40.0, kG), 0.5 * w_deep, 1e-9);
+}
+
+TEST(ActiveAbsorption, GainIsShallowWaterPistonOrGiven) {
+  protocol::AbsorptionSettings s = from_start();
+  s.gain = protocol::AbsorptionGain::piston;
+  ActiveAbsorption piston(s, kG, kD, +1, 1.2);
+  EXPECT_NEAR(piston.gain(), 4.22343, 1e-5);
+  EXPECT_FALSE(piston.piston_without_period());
+  Lines l;
+  const auto c = piston.correct(0.0, 0.01, std::vector{0.06, 0.02}, std::vector{0.05, 0.03},
+                                false, l.u_in, l.u_out);
+  EXPECT_NEAR(c.du_in, -0.01 * 4.22343, 1e-6);   // eq. 15 with G
+  EXPECT_NEAR(c.du_out, -0.01 * 4.22343, 1e-6);  // eq. 16 with G
+  ActiveAbsorption no_period(s, kG, kD, +1, 0.0);
+  EXPECT_TRUE(no_period.piston_without_period());
+  EXPECT_NEAR(no_period.gain(), kC, 1e-15);
+  s.gain = protocol::AbsorptionGain::given;
+  s.gain_value = 3.5;
+  EXPECT_EQ(ActiveAbsorption(s, kG, kD, +1, 1.2).gain(), 3.5);
 }
 
 TEST(ActiveAbsorption, OutletMeasuredAboveTargetRaisesUOutByEq16) {

@@ -123,6 +123,22 @@ TEST(SessionAbsorption, CorrectsUByEqs15And16AndSetsTheFlag) {
   }
 }
 
+TEST(SessionAbsorption, PistonGainComesFromTheSourcesPeriod) {
+  protocol::AbsorptionSettings a;
+  a.gain = protocol::AbsorptionGain::piston;
+  Driver plain(flume()), absorbing(absorbing_flume(a));
+  // airy(): T = 1.2 s in d = 0.4 m: G = omega (sinh 2kd + 2kd) / (4 sinh^2 kd) = 4.22343 1/s
+  EXPECT_NEAR(absorbing.logic.local_control({{"command", "status"}})["absorption"]["gain_per_s"]
+                  .get<double>(),
+              4.22343, 1e-5);
+  for (int n = 0; n < 20; ++n) {
+    const auto p = plain.step(0.01, 0.02);
+    const auto r = absorbing.step(0.01, 0.02);
+    EXPECT_NEAR(r.values.u_in[0], p.values.u_in[0] - 0.01 * 4.22343, 1e-6);   // eq. 15
+    EXPECT_NEAR(r.values.u_out[0], p.values.u_out[0] + 0.02 * 4.22343, 1e-6);  // eq. 16
+  }
+}
+
 TEST(SessionAbsorption, OnTargetGaugesLeaveUAsTheSourceGivesIt) {
   Driver plain(flume()), absorbing(absorbing_flume());
   for (int n = 0; n < 20; ++n) {
@@ -166,8 +182,18 @@ TEST(SessionAbsorption, BadSettingsAreRejectedWithTheirKey) {
   }
   {
     SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"gain", 2}}), ErrorCode::bad_payload),
+    EXPECT_THAT(error_of(raw_hello(logic, {{"gain", "steep"}}), ErrorCode::bad_payload),
                 HasSubstr("hello.scene.absorption.gain"));
+  }
+  {
+    SessionLogic logic(1, config());
+    EXPECT_THAT(error_of(raw_hello(logic, {{"gain", -1.0}}), ErrorCode::bad_scene),
+                HasSubstr("hello.scene.absorption.gain"));
+  }
+  {
+    SessionLogic logic(1, config());
+    EXPECT_THAT(error_of(raw_hello(logic, {{"gains", 2}}), ErrorCode::bad_payload),
+                HasSubstr("hello.scene.absorption.gains"));
   }
   {
     SessionLogic logic(1, config());
@@ -207,6 +233,16 @@ TEST(SessionAbsorption, HelloSettingsRoundTripThroughTheCodec) {
   EXPECT_FALSE(h.scene.absorption->outlet);
   EXPECT_EQ(h.scene.absorption->filter_time, 0.25);
   EXPECT_EQ(h.scene.absorption->start_time, 2.5);
+  EXPECT_EQ(h.scene.absorption->gain, protocol::AbsorptionGain::shallow_water);
+  a.gain = protocol::AbsorptionGain::piston;
+  EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
+                .scene.absorption->gain,
+            protocol::AbsorptionGain::piston);
+  a.gain = protocol::AbsorptionGain::given;
+  a.gain_value = 3.25;
+  const auto g = protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))));
+  EXPECT_EQ(g.scene.absorption->gain, protocol::AbsorptionGain::given);
+  EXPECT_EQ(g.scene.absorption->gain_value, 3.25);
   const auto d = protocol::decode_hello(protocol::encode(hello(absorbing_flume())));
   ASSERT_TRUE(d.scene.absorption);
   EXPECT_FALSE(d.scene.absorption->start_time);

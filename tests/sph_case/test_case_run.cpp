@@ -158,6 +158,21 @@ TEST(CaseRun, CoupledCaseOffTheLatticeOrTheStillWaterLevelIsRefused) {
   j = base;
   j["coupling"]["gauges_x"] = {2.1};
   EXPECT_THROW(read_case(j), InputError);
+  // The absorption gain: a name or a positive number [1/s].
+  j = base;
+  j["coupling"]["absorption"] = {{"gain", "piston"}};
+  ASSERT_TRUE(read_case(j).coupling.absorption);
+  EXPECT_EQ(read_case(j).coupling.absorption->gain, protocol::AbsorptionGain::piston);
+  j["coupling"]["absorption"] = {{"gain", 4.5}};
+  EXPECT_EQ(read_case(j).coupling.absorption->gain_value, 4.5);
+  j["coupling"]["absorption"] = {{"gain", -4.5}};
+  EXPECT_NE(error(j).find("case.coupling.absorption.gain: expected a positive number"),
+            std::string::npos)
+      << error(j);
+  j["coupling"]["absorption"] = {{"gain", "deep"}};
+  EXPECT_NE(error(j).find("case.coupling.absorption.gain: expected \"shallow_water\""),
+            std::string::npos)
+      << error(j);
 }
 
 }  // namespace
