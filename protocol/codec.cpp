@@ -81,6 +81,8 @@ BoundaryLine line_from(const json& j, const std::string& path) {
   return {f.number("x"), f.numbers("z", kMaxArray)};
 }
 
+}  // namespace
+
 json absorption_json(const AbsorptionSettings& a) {
   json j = {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time}};
   if (a.start_time) j["start_time"] = *a.start_time;
@@ -91,6 +93,8 @@ json absorption_json(const AbsorptionSettings& a) {
   }
   return j;
 }
+
+namespace {
 
 bool boolean_or(const JsonFields& f, const json& obj, const char* key, bool fallback) {
   if (!f.has(key)) return fallback;

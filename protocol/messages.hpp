@@ -26,8 +26,6 @@ struct BoundaryLine {
   std::vector<double> z;   ///< [m] buffer-particle levels, up from still water level
 };
 
-/// hello.scene.absorption: active absorption at the open boundaries (paper eqs. 15-16), done by
-/// the broker from the measured gauges WG_in = gauge_x[0] and WG_out = gauge_x[1].
 /// The factor G [1/s] of eqs. 15-16 (u corrected by G times the elevation error).
 enum class AbsorptionGain : std::uint8_t {
   shallow_water,  ///< G = sqrt(g/d), the paper's eqs. 15-16
@@ -35,6 +33,8 @@ enum class AbsorptionGain : std::uint8_t {
   given,          ///< G = AbsorptionSettings::gain_value
 };
 
+/// hello.scene.absorption: active absorption at the open boundaries (paper eqs. 15-16), done by
+/// the broker from the measured gauges WG_in = gauge_x[0] and WG_out = gauge_x[1].
 struct AbsorptionSettings {
   bool inlet = true;                  ///< correct u_in (eq. 15); needs gauge_x[0]
   bool outlet = true;                 ///< correct u_out (eq. 16); needs gauge_x[1]

@@ -51,12 +51,11 @@ nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint6
   return d;
 }
 
-nlohmann::json absorption_json(const protocol::AbsorptionSettings& a) {
-  return {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time},
-          {"start_time", a.start_time ? nlohmann::json(*a.start_time) : nlohmann::json("after ramp")},
-          {"gain", a.gain == protocol::AbsorptionGain::given ? nlohmann::json(a.gain_value)
-                   : a.gain == protocol::AbsorptionGain::piston ? nlohmann::json("piston")
-                                                                 : nlohmann::json("shallow_water")}};
+// The hello's settings, with "after ramp" for an absent start_time (the log and status say it).
+nlohmann::json absorption_described(const protocol::AbsorptionSettings& a) {
+  nlohmann::json j = protocol::absorption_json(a);
+  if (!a.start_time) j["start_time"] = "after ramp";
+  return j;
 }
 
 // With absorption a NaN gauge reading means "no water at the gauge" and is let through (the
@@ -175,7 +174,7 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
     const double period = source_period(source_description);
     absorption_ =
         std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction, period);
-    nlohmann::json a = absorption_json(*s.absorption);
+    nlohmann::json a = absorption_described(*s.absorption);
     a["gain_per_s"] = absorption_->gain();
     if (record_) record_->open_absorption(a);
     logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s "
@@ -352,7 +351,7 @@ nlohmann::json SessionLogic::status() const {
                           {"source", source_->describe()},
                           {"sessions", config_.live_sessions ? config_.live_sessions() : 1}};
   if (absorption_) {
-    reply["absorption"] = absorption_json(absorption_->settings());
+    reply["absorption"] = absorption_described(absorption_->settings());
     reply["absorption"]["gain_per_s"] = absorption_->gain();
     reply["absorption"]["corrected_steps"] = absorption_->corrected_steps();
     reply["absorption"]["skipped_non_finite"] = absorption_->skipped_non_finite();
