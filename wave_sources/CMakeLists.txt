@@ -16,6 +16,17 @@ add_library(wb_wave_sources STATIC
   sample_table.cpp
   cross_fade.cpp
   source_factory.cpp
+  fnpf/fd_stencil.cpp
+  fnpf/bathymetry.cpp
+  fnpf/sigma_grid.cpp
+  fnpf/laplace_operator.cpp
+  fnpf/gmres.cpp
+  fnpf/block_tridiagonal.cpp
+  fnpf/relaxation_zone.cpp
+  fnpf/savitzky_golay.cpp
+  fnpf/fnpf_model.cpp
+  fnpf/fnpf_source.cpp
+  fnpf/fnpf_spec.cpp
 )
 target_include_directories(wb_wave_sources PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(wb_wave_sources PUBLIC wb_common nlohmann_json::nlohmann_json Eigen3::Eigen

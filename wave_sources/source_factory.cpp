@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/json_fields.hpp"
+#include "wave_sources/fnpf/fnpf_spec.hpp"
 #include "wave_sources/linear_wave.hpp"
 #include "wave_sources/stokes_wave.hpp"
 #include "wave_sources/irregular_wave.hpp"
@@ -106,11 +107,9 @@ WaveSourcePtr make_kind(const nlohmann::json& spec, double depth, double g,
   if (kind == "streamfunction") return make_streamfunction(f, depth, g);
   if (kind == "irregular") return make_irregular(f, depth, g);
   if (kind == "replay") return make_replay(f, depth, g);
+  if (kind == "fnpf") return fnpf::make_fnpf(f, depth, g);
   constexpr const char* kAvailable =
-      "available: airy, stokes2, stokes3, stokes5, streamfunction, irregular, replay";
-  if (kind == "fnpf") {
-    f.fail("kind", "\"" + kind + "\" is not available in this version yet (" + kAvailable + ")");
-  }
+      "available: airy, stokes2, stokes3, stokes5, streamfunction, irregular, replay, fnpf";
   f.fail("kind", "unknown wave-source kind \"" + kind + "\" (" + kAvailable + ")");
 }
 

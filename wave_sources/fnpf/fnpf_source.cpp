@@ -1,0 +1,135 @@
+#include "wave_sources/fnpf/fnpf_source.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "wave_sources/fnpf/fd_stencil.hpp"
+
+namespace wavebroker::waves::fnpf {
+namespace {
+
+struct Window {
+  int start = 0;
+  std::vector<double> w;
+};
+
+Window window(std::span<const double> nodes, double at, int width) {
+  width = std::min<int>(width, static_cast<int>(nodes.size()));
+  Window win;
+  win.start = window_start(nodes, at, width);
+  win.w = fd_weights(at, nodes.subspan(win.start, width), 0);
+  return win;
+}
+
+}  // namespace
+
+FnpfSource::FnpfSource(FnpfSettings settings, WaveSourcePtr target, double scene_depth,
+                       nlohmann::json description)
+    : target_(std::move(target)),
+      model_(std::move(settings), target_.get()),
+      depth_(scene_depth),
+      description_(std::move(description)) {}
+
+void FnpfSource::record() {
+  newest_ = (newest_ + 1) % static_cast<int>(ring_.size());
+  Level& l = ring_[newest_];
+  l.t = model_.time();
+  l.eta.assign(model_.eta().begin(), model_.eta().end());
+  model_.velocities(l.u, l.w);
+  count_ = std::min<int>(count_ + 1, static_cast<int>(ring_.size()));
+}
+
+void FnpfSource::advance_to(double t) {
+  if (count_ == 0) record();
+  const double dt = model_.settings().dt;
+  while (ring_[newest_].t < t + 1.5 * dt) {
+    model_.step();
+    record();
+  }
+}
+
+FnpfSource::Weights FnpfSource::time_weights(double t) const {
+  if (count_ == 0 || ring_[newest_].t < t - 1e-9) {
+    throw std::logic_error("fnpf: advance_to(" + std::to_string(t) + ") must come before queries");
+  }
+  Weights out;
+  out.n = count_;
+  std::array<double, 4> times{};
+  for (int j = 0; j < count_; ++j) {
+    out.level[j] = (newest_ - j + 4) % 4;
+    times[j] = ring_[out.level[j]].t;
+  }
+  if (t < times[count_ - 1] - 1e-9) {
+    throw std::domain_error("fnpf: t = " + std::to_string(t) +
+                            " s is before the model's stored time levels (it only steps forward; "
+                            "oldest " + std::to_string(times[count_ - 1]) + " s)");
+  }
+  const auto w = fd_weights(t, std::span<const double>(times.data(), count_), 0);
+  std::copy(w.begin(), w.end(), out.w.begin());
+  return out;
+}
+
+double FnpfSource::eta(double x, double t) const {
+  const SigmaGrid& g = model_.grid();
+  if (x < g.x.front() - 1e-9 || x > g.x.back() + 1e-9) {
+    throw std::domain_error("fnpf: x = " + std::to_string(x) + " m is outside the model's flume [" +
+                            std::to_string(g.x.front()) + ", " + std::to_string(g.x.back()) + "] m");
+  }
+  const Weights tw = time_weights(t);
+  const Window wx = window(g.x, x, g.spec.width);
+  double e = 0.0;
+  for (int n = 0; n < tw.n; ++n) {
+    const Level& l = ring_[tw.level[n]];
+    double s = 0.0;
+    for (std::size_t j = 0; j < wx.w.size(); ++j) s += wx.w[j] * l.eta[wx.start + j];
+    e += tw.w[n] * s;
+  }
+  return e;
+}
+
+double FnpfSource::velocity(double x, double z, double t, bool horizontal) const {
+  const SigmaGrid& g = model_.grid();
+  const double surface = eta(x, t);
+  const Weights tw = time_weights(t);
+  const Window wx = window(g.x, x, g.spec.width);
+  double h = 0.0;
+  for (std::size_t j = 0; j < wx.w.size(); ++j) h += wx.w[j] * g.h[wx.start + j];
+  require_in_water(z, surface, h, horizontal ? "fnpf u" : "fnpf w");
+  double v = 0.0;
+  for (int n = 0; n < tw.n; ++n) {
+    const Level& l = ring_[tw.level[n]];
+    double e = 0.0;
+    for (std::size_t j = 0; j < wx.w.size(); ++j) e += wx.w[j] * l.eta[wx.start + j];
+    const double sigma = std::clamp((z + h) / (e + h), 0.0, 1.0);
+    const Window ws = window(g.sigma, sigma, g.spec.width);
+    const std::vector<double>& field = horizontal ? l.u : l.w;
+    double s = 0.0;
+    for (std::size_t j = 0; j < wx.w.size(); ++j) {
+      const int column = g.node(wx.start + static_cast<int>(j), ws.start);
+      double c = 0.0;
+      for (std::size_t q = 0; q < ws.w.size(); ++q) c += ws.w[q] * field[column + q];
+      s += wx.w[j] * c;
+    }
+    v += tw.w[n] * s;
+  }
+  return v;
+}
+
+double FnpfSource::u(double x, double z, double t) const { return velocity(x, z, t, true); }
+double FnpfSource::w(double x, double z, double t) const { return velocity(x, z, t, false); }
+
+bool FnpfSource::ramping(double t) const { return model_.settings().ramp.active(t); }
+
+nlohmann::json FnpfSource::describe() const {
+  nlohmann::json d = description_;
+  const LaplaceStats& s = model_.stats();
+  d["steps"] = model_.steps();
+  d["laplace_solves"] = s.solves;
+  d["iterations_per_solve"] = s.solves > 0 ? static_cast<double>(s.iterations) / s.solves : 0.0;
+  d["max_iterations"] = s.max_iterations;
+  d["smoothing_passes"] = s.smoothing_passes;
+  return d;
+}
+
+}  // namespace wavebroker::waves::fnpf

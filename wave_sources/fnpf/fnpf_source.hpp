@@ -1,0 +1,58 @@
+#pragma once
+// The bundled FNPF model as a wave source (kind "fnpf"): advance_to(t) steps the model forward
+// until its stored time levels bracket t, and eta, u, w at any (x, z) come from the nodes by
+// Lagrange interpolation of the stencil's width in x and in sigma (z mapped to sigma with the
+// interpolated surface at each stored level), then cubic Lagrange interpolation over the four
+// newest time levels. The model only steps forward: a time before the stored levels is an error.
+
+#include <array>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "wave_sources/fnpf/fnpf_model.hpp"
+#include "wave_sources/wave_source.hpp"
+
+namespace wavebroker::waves::fnpf {
+
+class FnpfSource final : public WaveSource {
+ public:
+  /// `target` drives the generation zone (may be null without one); `description` is the spec's
+  /// own summary for describe().
+  FnpfSource(FnpfSettings settings, WaveSourcePtr target, double scene_depth,
+             nlohmann::json description);
+
+  double eta(double x, double t) const override;
+  double u(double x, double z, double t) const override;
+  double w(double x, double z, double t) const override;
+  void advance_to(double t) override;
+  bool ramping(double t) const override;
+  nlohmann::json describe() const override;
+  double depth() const override { return depth_; }
+
+  FnpfModel& model() { return model_; }
+  const FnpfModel& model() const { return model_; }
+
+ private:
+  struct Level {
+    double t = 0.0;
+    std::vector<double> eta, u, w;
+  };
+  struct Weights {
+    int n = 0;
+    std::array<int, 4> level{};
+    std::array<double, 4> w{};
+  };
+  void record();
+  Weights time_weights(double t) const;
+  double velocity(double x, double z, double t, bool horizontal) const;
+
+  WaveSourcePtr target_;  // before model_: the model keeps a pointer to it
+  FnpfModel model_;
+  double depth_;
+  nlohmann::json description_;
+  std::array<Level, 4> ring_;
+  int count_ = 0, newest_ = -1;
+};
+
+}  // namespace wavebroker::waves::fnpf

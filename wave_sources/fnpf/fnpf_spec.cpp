@@ -1,0 +1,204 @@
+#include "wave_sources/fnpf/fnpf_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wave_sources/fnpf/fnpf_source.hpp"
+#include "wave_sources/source_factory.hpp"
+
+namespace wavebroker::waves::fnpf {
+namespace {
+
+int integer_in(const JsonFields& f, const char* key, int fallback, int lo, int hi) {
+  if (!f.has(key)) return fallback;
+  const double v = f.number(key);
+  if (!(v >= lo && v <= hi) || v != std::floor(v)) {
+    f.fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(v);
+}
+
+RelaxationZoneSpec read_zone(const JsonFields& parent, const char* key, bool generation,
+                             double x0, double x1) {
+  const JsonFields z(parent.object(key), parent.path(key));
+  z.only({"x_begin", "x_end", "shape", "exponent"});
+  RelaxationZoneSpec s;
+  s.generation = generation;
+  s.x_begin = z.number("x_begin");
+  s.x_end = z.number("x_end");
+  if (!(s.x_begin >= x0 - 1e-9 && s.x_end <= x1 + 1e-9 && s.x_end > s.x_begin)) {
+    z.fail("x_end", "the zone must lie inside the flume [" + std::to_string(x0) + ", " +
+                        std::to_string(x1) + "] m with x_begin < x_end");
+  }
+  s.outer_at_begin = (s.x_begin - x0) <= (x1 - s.x_end);
+  const std::string shape = z.string_or("shape", "polynomial");
+  if (shape == "polynomial") {
+    s.shape = RelaxationShape::polynomial;
+  } else if (shape == "exponential") {
+    s.shape = RelaxationShape::exponential;
+  } else {
+    z.fail("shape", "must be \"polynomial\" or \"exponential\"");
+  }
+  s.exponent = z.number_or("exponent", 3.5);
+  if (!(s.exponent >= 1.0 && s.exponent <= 20.0)) z.fail("exponent", "must be in [1, 20]");
+  return s;
+}
+
+LaplaceSolverSettings read_solver(const JsonFields& parent) {
+  LaplaceSolverSettings s;
+  if (!parent.has("solver")) return s;
+  const JsonFields f(parent.object("solver"), parent.path("solver"));
+  f.only({"method", "tolerance", "restart", "max_iterations", "preconditioner_order"});
+  const std::string method = f.string_or("method", "gmres");
+  if (method == "gmres") {
+    s.method = LaplaceMethod::gmres;
+  } else if (method == "direct") {
+    s.method = LaplaceMethod::direct;
+  } else {
+    f.fail("method", "must be \"gmres\" or \"direct\"");
+  }
+  s.tolerance = f.number_or("tolerance", s.tolerance);
+  if (!(s.tolerance >= 1e-14 && s.tolerance <= 1e-2)) f.fail("tolerance", "must be in [1e-14, 1e-2]");
+  s.restart = integer_in(f, "restart", s.restart, 2, 200);
+  s.max_iterations = integer_in(f, "max_iterations", s.max_iterations, 1, 100000);
+  const int order = integer_in(f, "preconditioner_order", 2, 2, 10);
+  if (order % 2 != 0) f.fail("preconditioner_order", "must be even");
+  s.preconditioner_width = order + 1;
+  return s;
+}
+
+SmoothingSettings read_smoothing(const JsonFields& parent) {
+  SmoothingSettings s;
+  if (!parent.has("smoothing")) return s;
+  const JsonFields f(parent.object("smoothing"), parent.path("smoothing"));
+  f.only({"points", "order", "every"});
+  s.points = integer_in(f, "points", 13, 3, 41);
+  if (s.points % 2 == 0) f.fail("points", "must be odd");
+  s.order = integer_in(f, "order", std::min(10, s.points - 1), 0, s.points - 1);
+  s.every = integer_in(f, "every", 1, 1, 1000000);
+  return s;
+}
+
+}  // namespace
+
+WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
+  f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
+          "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
+          "solver", "smoothing"});
+  if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
+    f.fail("depth", "differs from the scene's depth " + std::to_string(depth) + " m");
+  }
+  FnpfSettings s;
+  s.g = g;
+  SigmaGridSpec& grid = s.grid;
+  grid.x0 = f.number_or("x0", 0.0);
+  grid.length = f.number("length");
+  if (!(grid.length > 0.0 && grid.length < 1e5)) f.fail("length", "must be in (0, 1e5) m");
+  const int order = integer_in(f, "order", 6, 2, 10);
+  if (order % 2 != 0) f.fail("order", "must be even (centred stencils of order + 1 points)");
+  grid.width = order + 1;
+  if (f.has("dx") == f.has("nx")) f.fail("dx", "give exactly one of \"dx\" [m] and \"nx\" (columns)");
+  if (f.has("dx")) {
+    const double dx = f.number("dx");
+    if (!(dx > 0.0)) f.fail("dx", "must be positive [m]");
+    const double cells = grid.length / dx;
+    if (!(cells <= 200000.0) || std::abs(cells - std::round(cells)) > 1e-6 * cells) {
+      f.fail("dx", "must divide the length " + std::to_string(grid.length) + " m into at most 200000 cells");
+    }
+    grid.nx = static_cast<int>(std::round(cells)) + 1;
+  } else {
+    grid.nx = integer_in(f, "nx", 0, 2, 200001);
+  }
+  if (grid.nx < grid.width) {
+    f.fail(f.has("dx") ? "dx" : "nx", "gives " + std::to_string(grid.nx) + " columns, fewer than the " +
+                                          std::to_string(grid.width) + " of one stencil");
+  }
+  grid.nz = integer_in(f, "levels", 9, 3, 64);
+  if (static_cast<double>(grid.nx) * grid.nz > 4e6) f.fail("levels", "the grid exceeds 4e6 nodes");
+  const std::string clustering = f.string_or("clustering", "sine");
+  if (clustering != "sine" && clustering != "uniform") {
+    f.fail("clustering", "must be \"sine\" (towards the surface) or \"uniform\"");
+  }
+  grid.clustered = clustering == "sine";
+  s.bathymetry = f.has("bathymetry")
+                     ? make_bathymetry(f.object("bathymetry"), depth, f.path("bathymetry"))
+                     : make_bathymetry({{"kind", "flat"}}, depth, f.path("bathymetry"));
+  s.linear = f.has("linear") && f.any("linear").is_boolean() ? f.any("linear").get<bool>() : false;
+  if (f.has("linear") && !f.any("linear").is_boolean()) f.fail("linear", "expected true or false");
+  s.solver = read_solver(f);
+  s.smoothing = read_smoothing(f);
+  const double x1 = grid.x0 + grid.length;
+  if (f.has("generation")) s.zones.push_back(read_zone(f, "generation", true, grid.x0, x1));
+  if (f.has("absorption")) s.zones.push_back(read_zone(f, "absorption", false, grid.x0, x1));
+
+  WaveSourcePtr target;
+  nlohmann::json target_desc;
+  if (f.has("target") != f.has("generation")) {
+    f.fail(f.has("target") ? "target" : "generation",
+           "a generation zone and a target source go together: give both or neither");
+  }
+  if (f.has("target")) {
+    const RelaxationZoneSpec& zone = s.zones.front();
+    const double h0 = s.bathymetry(zone.x_begin), h1 = s.bathymetry(zone.x_end);
+    if (std::abs(h0 - depth) > 1e-9 || std::abs(h1 - depth) > 1e-9) {
+      f.fail("generation", "the bed must be flat at the scene's depth over the generation zone");
+    }
+    const nlohmann::json& ts = f.object("target");
+    if (ts.contains("kind") && ts["kind"] == "fnpf") f.fail("target", "cannot itself be \"fnpf\"");
+    target = make_source(ts, depth, g, f.path("target"));
+    target_desc = target->describe();
+    if (target_desc.value("current", "") == "mass_transport") {
+      f.fail("target",
+             "\"current\": \"mass_transport\" gives the wave a return current that a closed flume "
+             "with an absorber does not carry (a phase error of several percent of T); use "
+             "\"eulerian\" (the default)");
+    }
+  }
+  double period = 0.0;  // regular waves' T, or a spectrum's peak period
+  for (const char* key : {"T", "Tp"}) {
+    if (period == 0.0 && target_desc.contains(key) && target_desc[key].is_number()) {
+      period = target_desc[key].get<double>();
+    }
+  }
+  s.ramp.duration = f.number_or("ramp", 2.0 * period);
+  if (!(s.ramp.duration >= 0.0 && s.ramp.duration < 1e6)) f.fail("ramp", "must be >= 0 [s]");
+
+  double celerity = std::sqrt(g * s.bathymetry.max_depth());
+  if (target_desc.contains("celerity")) {
+    celerity = target_desc["celerity"].get<double>();
+  } else if (target_desc.contains("wavelength") && period > 0.0) {
+    celerity = target_desc["wavelength"].get<double>() / period;
+  }
+  const double dx = grid.length / (grid.nx - 1);
+  if (f.has("dt") && f.has("courant")) f.fail("dt", "give \"dt\" or \"courant\", not both");
+  if (f.has("dt")) {
+    s.dt = f.number("dt");
+    if (!(s.dt > 0.0 && s.dt < 1e3)) f.fail("dt", "must be positive [s]");
+  } else {
+    const double cr = f.number_or("courant", 0.8);
+    if (!(cr > 0.0 && cr <= 4.0)) f.fail("courant", "must be in (0, 4]");
+    s.dt = cr * dx / celerity;
+  }
+
+  nlohmann::json desc = {{"kind", "fnpf"},
+                         {"depth", depth},
+                         {"x0", grid.x0},
+                         {"length", grid.length},
+                         {"nx", grid.nx},
+                         {"levels", grid.nz},
+                         {"dx", dx},
+                         {"dt", s.dt},
+                         {"order", order},
+                         {"unknowns", grid.nx * grid.nz},
+                         {"linear", s.linear},
+                         {"ramp", s.ramp.duration}};
+  if (!target_desc.is_null()) {
+    desc["target"] = target_desc;
+    for (const char* key : {"T", "H", "wavelength"}) {
+      if (target_desc.contains(key)) desc[key] = target_desc[key];
+    }
+  }
+  return std::make_unique<FnpfSource>(std::move(s), std::move(target), depth, std::move(desc));
+}
+
+}  // namespace wavebroker::waves::fnpf

@@ -1,0 +1,12 @@
+#pragma once
+// Reads a "fnpf" wave-source spec (keys in docs/wave_sources.md) into the model's settings and
+// builds the source, the nested "target" spec with it (any other source kind).
+
+#include "common/json_fields.hpp"
+#include "wave_sources/wave_source.hpp"
+
+namespace wavebroker::waves::fnpf {
+
+WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g);
+
+}  // namespace wavebroker::waves::fnpf
