@@ -12,7 +12,8 @@ endfunction()
 wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp)
 wb_test(test_wave_sources wave_sources/test_dispersion.cpp wave_sources/test_linear_wave.cpp
   wave_sources/test_stokes.cpp wave_sources/test_stream_function.cpp
-  wave_sources/test_irregular_wave.cpp wave_sources/test_replay.cpp)
+  wave_sources/test_irregular_wave.cpp wave_sources/test_replay.cpp
+  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp)
 # Measured flume data is read where it lives (../shared/data), never copied into the project.
 target_compile_definitions(test_wave_sources PRIVATE
   WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data")

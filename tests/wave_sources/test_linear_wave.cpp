@@ -115,7 +115,7 @@ TEST(SourceFactory, ErrorsNameTheKey) {
   EXPECT_THAT(message({{"kind", "airy"}, {"H", 0.1}, {"T", 1.2}, {"depth", 0.5}}),
               HasSubstr("source.depth"));
   EXPECT_THAT(message({{"kind", "airy"}, {"H", 0.1}, {"T", 1e300}}), HasSubstr("kd"));
-  EXPECT_THAT(message({{"kind", "fnpf"}}), HasSubstr("not available"));
+  EXPECT_THAT(message({{"kind", "fnpf"}}), HasSubstr("source.length: missing"));
   EXPECT_THAT(message({{"kind", "tsunami"}}), HasSubstr("unknown wave-source kind"));
 }
 

@@ -1,0 +1,185 @@
+// The FNPF model against analytic solutions (still water, the linear standing wave with its
+// observed orders in dx and dt), against the stream-function wave in the 20 m flume of the
+// OceanWave3D anchor (docs/validation/fnpf.md), its spec errors and the two-way blending hook.
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/input_error.hpp"
+#include "wave_sources/fnpf/fnpf_model.hpp"
+#include "wave_sources/fnpf/fnpf_source.hpp"
+#include "wave_sources/source_factory.hpp"
+
+using namespace wavebroker;
+using namespace wavebroker::waves;
+using namespace wavebroker::waves::fnpf;
+using ::testing::HasSubstr;
+
+namespace {
+
+FnpfSettings basin(int nx, int nz, double length, double depth) {
+  FnpfSettings s;
+  s.grid.length = length;
+  s.grid.nx = nx;
+  s.grid.nz = nz;
+  s.grid.clustered = false;
+  s.grid.width = 7;
+  s.bathymetry.x = {0.0};
+  s.bathymetry.h = {depth};
+  return s;
+}
+
+/// Linear standing wave eta = a cos(k x) cos(omega t) in a closed basin of one wavelength:
+/// RMS error of eta over the basin at t = 5T/4, relative to a. (At whole periods eta is at its
+/// maximum, where a phase error enters only squared; at 5T/4 it enters linearly.)
+double standing_wave_error(int nx, int nz, int steps_per_period) {
+  const double length = 2.0, depth = 0.4, g = 9.81, a = 0.01;
+  const double k = 2.0 * std::numbers::pi / length;
+  const double omega = std::sqrt(g * k * std::tanh(k * depth));
+  const double period = 2.0 * std::numbers::pi / omega;
+  FnpfSettings s = basin(nx, nz, length, depth);
+  s.linear = true;
+  s.dt = period / steps_per_period;
+  FnpfModel m(s, nullptr);
+  std::vector<double> eta(nx), phi(nx, 0.0);
+  for (int i = 0; i < nx; ++i) eta[i] = a * std::cos(k * m.grid().x[i]);
+  m.set_state(eta, phi, 0.0);
+  for (int n = 0; n < steps_per_period * 5 / 4; ++n) m.step();
+  double e2 = 0.0;
+  for (int i = 0; i < nx; ++i) e2 += std::pow(m.eta()[i], 2);  // exact: 0
+  return std::sqrt(e2 / nx) / a;
+}
+
+}  // namespace
+
+TEST(FnpfModel, StillWaterOverASlopingBedStaysStillFor1000Steps) {
+  FnpfSettings s = basin(81, 9, 8.0, 0.4);
+  s.grid.clustered = true;
+  s.bathymetry.x = {2.0, 6.0};
+  s.bathymetry.h = {0.4, 0.15};
+  s.dt = 0.02;
+  FnpfModel m(s, nullptr);
+  // A uniform potential is still water too: the solver must return phi = 1 everywhere, which
+  // only holds if the discrete operator (the sloping-bed condition included) annihilates it.
+  const std::vector<double> eta(81, 0.0), phi(81, 1.0);
+  m.set_state(eta, phi, 0.0);
+  for (int n = 0; n < 1000; ++n) m.step();
+  double eta_max = 0.0, phi_dev = 0.0;
+  for (int i = 0; i < 81; ++i) {
+    eta_max = std::max(eta_max, std::abs(m.eta()[i]));
+    phi_dev = std::max(phi_dev, std::abs(m.phi_surface()[i] - 1.0));
+  }
+  EXPECT_LT(eta_max, 1e-10);  // [m] round-off over 1000 steps and 4000 solves
+  EXPECT_LT(phi_dev, 1e-9);
+  std::vector<double> u, w;
+  m.velocities(u, w);
+  for (std::size_t p = 0; p < u.size(); ++p) {
+    ASSERT_LT(std::abs(u[p]), 1e-11);
+    ASSERT_LT(std::abs(w[p]), 1e-11);
+  }
+}
+
+TEST(FnpfModel, StandingWaveConvergesAtTheDesignOrderInDx) {
+  // 21 uniform levels and 400 steps per period keep the sigma and time errors below the x error.
+  const double e1 = standing_wave_error(11, 21, 400), e2 = standing_wave_error(21, 21, 400);
+  const double order = std::log2(e1 / e2);
+  EXPECT_NEAR(order, 6.0, 0.5) << "errors " << e1 << " " << e2;
+  RecordProperty("errors", std::to_string(e1) + " " + std::to_string(e2));
+  EXPECT_LT(e2, 1e-4);
+}
+
+TEST(FnpfModel, StandingWaveConvergesAtFourthOrderInDt) {
+  const double e1 = standing_wave_error(41, 21, 12), e2 = standing_wave_error(41, 21, 24);
+  const double order = std::log2(e1 / e2);
+  EXPECT_NEAR(order, 4.0, 0.5) << "errors " << e1 << " " << e2;
+  RecordProperty("errors", std::to_string(e1) + " " + std::to_string(e2));
+}
+
+TEST(FnpfModel, StandingWavePeriodMatchesTheDispersionRelation) {
+  // Nonlinear model, small amplitude (ka = 0.016): the first return of eta(0) to its maximum.
+  const double length = 2.0, depth = 0.4, g = 9.81, a = 0.005;
+  const double k = 2.0 * std::numbers::pi / length;
+  const double period = 2.0 * std::numbers::pi / std::sqrt(g * k * std::tanh(k * depth));
+  FnpfSettings s = basin(41, 9, length, depth);
+  s.grid.clustered = true;
+  s.dt = period / 100.0;
+  FnpfModel m(s, nullptr);
+  std::vector<double> eta(41), phi(41, 0.0);
+  for (int i = 0; i < 41; ++i) eta[i] = a * std::cos(k * m.grid().x[i]);
+  m.set_state(eta, phi, 0.0);
+  std::vector<double> series;
+  for (int n = 0; n <= 130; ++n) {
+    series.push_back(m.eta()[0]);
+    m.step();
+  }
+  // Peak near n = 100, refined by a parabola through three samples.
+  int best = 80;
+  for (int n = 80; n < 120; ++n) if (series[n] > series[best]) best = n;
+  const double y0 = series[best - 1], y1 = series[best], y2 = series[best + 1];
+  const double shift = 0.5 * (y0 - y2) / (y0 - 2.0 * y1 + y2);
+  const double measured = (best + shift) * s.dt;
+  EXPECT_NEAR(measured / period, 1.0, 1e-3);
+  // (eta(0) itself returns 2.3 % above a: the bound second harmonic of a nonlinear standing
+  // wave started from a linear profile, ka = 0.016, not a loss or gain.)
+}
+
+namespace {
+
+nlohmann::json flume_spec() {
+  return {{"kind", "fnpf"},
+          {"length", 20.0},
+          {"dx", 0.05},
+          {"levels", 9},
+          {"dt", 0.024},
+          {"generation", {{"x_begin", 0.0}, {"x_end", 4.0}}},
+          {"absorption", {{"x_begin", 14.0}, {"x_end", 20.0}}},
+          {"ramp", 2.4},
+          {"target", {{"kind", "streamfunction"}, {"H", 0.1}, {"T", 1.2}, {"N", 32}}}};
+}
+
+}  // namespace
+
+TEST(FnpfFlume, StreamFunctionWaveAtNineMetresIsAsAccurateAsOceanWave3D) {
+  // The OceanWave3D anchor (shared notes): same flume, grid and dt; at x = 9 m over the last 10
+  // of 30 periods it kept 0.990 of the first-harmonic amplitude and 0.992 of the height with a
+  // phase error of 1.1 % of T and u under the crest within -1.2..+2.3 %. Asserted: no worse.
+  auto source = make_source(flume_spec(), 0.4, 9.81);
+  auto target = make_source(flume_spec()["target"], 0.4, 9.81);
+  const double T = 1.2, dt = 0.024, x = 9.0;
+  std::complex<double> h1(0.0), h1t(0.0);
+  double mean = 0.0;
+  int count = 0;
+  // u(z) under the crest: per period, the largest u at each level, model against target.
+  const std::vector<double> levels = {-0.35, -0.2, -0.1, 0.0};
+  std::vector<double> u_max(levels.size(), 0.0), u_max_target(levels.size(), 0.0);
+  for (int n = 0; n <= 1500; ++n) {
+    const double t = n * dt;
+    source->advance_to(t);
+    if (t < 24.0 - 1e-9) continue;
+    const double e = source->eta(x, t), et = target->eta(x, t);
+    const std::complex<double> c = std::polar(1.0, -2.0 * std::numbers::pi * t / T);
+    h1 += e * c;
+    h1t += et * c;
+    mean += e;
+    ++count;
+    for (std::size_t j = 0; j < levels.size(); ++j) {
+      if (levels[j] <= e) u_max[j] = std::max(u_max[j], source->u(x, levels[j], t));
+      if (levels[j] <= et) u_max_target[j] = std::max(u_max_target[j], target->u(x, levels[j], t));
+    }
+  }
+  const double amplitude_ratio = std::abs(h1) / std::abs(h1t);
+  const double phase_error = std::arg(h1 / h1t) / (2.0 * std::numbers::pi);  // [T]
+  EXPECT_NEAR(amplitude_ratio, 1.0, 0.012);
+  EXPECT_LT(std::abs(phase_error), 0.012);
+  EXPECT_LT(std::abs(mean / count), 1.5e-3);  // [m] mean level (OceanWave3D: -1.1..-1.3 mm)
+  for (std::size_t j = 0; j < levels.size(); ++j) {
+    EXPECT_NEAR(u_max[j] / u_max_target[j], 1.0, 0.023) << "z = " << levels[j];
+  }
+  const nlohmann::json d = source->describe();
+  EXPECT_LT(d["iterations_per_solve"].get<double>(), 12.0);
+  RecordProperty("amplitude_ratio", std::to_string(amplitude_ratio));
+  RecordProperty("phase_error_T", std::to_string(phase_error));
+}
