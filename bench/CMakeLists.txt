@@ -10,3 +10,6 @@ target_link_libraries(bench_cell_list PRIVATE wb_sph_client benchmark::benchmark
 
 add_executable(bench_dambreak dambreak_bench.cpp)
 target_link_libraries(bench_dambreak PRIVATE wb_sph_client)
+
+add_executable(bench_fnpf fnpf_bench.cpp)
+target_link_libraries(bench_fnpf PRIVATE wb_wave_sources)

@@ -73,8 +73,8 @@ int serve(server::BrokerOptions opt, const std::string& source_text, const std::
 }
 
 struct SampleArgs {
-  std::string spec, t = "0:10:0.1", z;
-  double x = 0.0, depth = 0.0, g = 9.81;
+  std::string spec, t = "0:10:0.1", z, x = "0";
+  double depth = 0.0, g = 9.81;
 };
 
 int sample(const SampleArgs& a) {
@@ -91,7 +91,9 @@ int sample(const SampleArgs& a) {
   if (t.size() != 3 || !(t[2] > 0.0) || t[1] < t[0]) {
     throw InputError("--t: expected T0:T1:DT with T1 >= T0 and DT > 0, got \"" + a.t + "\"");
   }
-  waves::SampleGrid grid{a.x, t[0], t[1], t[2], a.z.empty() ? std::vector<double>{} : numbers(a.z, ',', "--z")};
+  waves::SampleGrid grid{numbers(a.x, ',', "--x"), t[0], t[1], t[2],
+                         a.z.empty() ? std::vector<double>{} : numbers(a.z, ',', "--z")};
+  if (grid.x.empty() || grid.x.size() > 100000) throw InputError("--x: give 1 to 100000 positions");
   for (const auto& w : waves::validity_warnings(source->describe())) std::cerr << "warning: " << w << "\n";
   waves::write_sample_csv(*source, grid, std::cout);
   return 0;
@@ -165,7 +167,7 @@ int main(int argc, char** argv) {
   auto* sample_cmd = app.add_subcommand(
       "sample", "print a wave source as CSV (t,eta,u@z...,w@z...) at one x; empty cells above the surface");
   sample_cmd->add_option("--spec", sa.spec, "wave-source spec, JSON text or @file.json")->required();
-  sample_cmd->add_option("--x", sa.x, "position along the flume [m]")->capture_default_str();
+  sample_cmd->add_option("--x", sa.x, "position(s) along the flume [m], X or X1,X2,... (several: a column x follows t)")->capture_default_str();
   sample_cmd->add_option("--t", sa.t, "times T0:T1:DT [s]")->capture_default_str();
   sample_cmd->add_option("--z", sa.z, "levels z1,z2,... [m] up from still water (negatives: --z=-0.2,-0.1 or --z -0.2,-0.1)");
   sample_cmd->add_option("--depth", sa.depth, "water depth [m] (or \"depth\" in the spec)");

@@ -15,7 +15,8 @@ std::string number(double v) {
 }  // namespace
 
 void write_sample_csv(WaveSource& source, const SampleGrid& g, std::ostream& out) {
-  out << "t,eta";
+  const bool several = g.x.size() > 1;
+  out << (several ? "t,x,eta" : "t,eta");
   for (double z : g.z) out << ",u@" << number(z);
   for (double z : g.z) out << ",w@" << number(z);
   out << "\n";
@@ -24,11 +25,13 @@ void write_sample_csv(WaveSource& source, const SampleGrid& g, std::ostream& out
   for (long i = 0; i <= n; ++i) {
     const double t = g.t0 + static_cast<double>(i) * g.dt;  // no accumulated round-off
     source.advance_to(t);
-    const double eta = source.eta(g.x, t);
-    out << number(t) << "," << number(eta);
-    for (double z : g.z) out << "," << (z <= eta && z >= -d ? number(source.u(g.x, z, t)) : "");
-    for (double z : g.z) out << "," << (z <= eta && z >= -d ? number(source.w(g.x, z, t)) : "");
-    out << "\n";
+    for (double x : g.x) {
+      const double eta = source.eta(x, t);
+      out << number(t) << "," << (several ? number(x) + "," : "") << number(eta);
+      for (double z : g.z) out << "," << (z <= eta && z >= -d ? number(source.u(x, z, t)) : "");
+      for (double z : g.z) out << "," << (z <= eta && z >= -d ? number(source.w(x, z, t)) : "");
+      out << "\n";
+    }
   }
 }
 

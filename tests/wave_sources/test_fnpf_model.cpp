@@ -1,6 +1,7 @@
 // The FNPF model against analytic solutions (still water, the linear standing wave with its
 // observed orders in dx and dt), against the stream-function wave in the 20 m flume of the
 // OceanWave3D anchor (docs/validation/fnpf.md), its spec errors and the two-way blending hook.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -182,4 +183,109 @@ TEST(FnpfFlume, StreamFunctionWaveAtNineMetresIsAsAccurateAsOceanWave3D) {
   EXPECT_LT(d["iterations_per_solve"].get<double>(), 12.0);
   RecordProperty("amplitude_ratio", std::to_string(amplitude_ratio));
   RecordProperty("phase_error_T", std::to_string(phase_error));
+}
+
+TEST(FnpfSpec, RefusesWhatTheModelCannotRunNamingTheKey) {
+  auto message = [](nlohmann::json spec) {
+    try {
+      make_source(spec, 0.4, 9.81);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  nlohmann::json s = flume_spec();
+  s["target"]["current"] = "mass_transport";
+  EXPECT_THAT(message(s), HasSubstr("source.target: \"current\": \"mass_transport\""));
+  s = flume_spec();
+  s["dx"] = 0.03;
+  EXPECT_THAT(message(s), HasSubstr("source.dx: must divide the length"));
+  s = flume_spec();
+  s["absorption"]["x_end"] = 25.0;
+  EXPECT_THAT(message(s), HasSubstr("source.absorption.x_end: the zone must lie inside"));
+  s = flume_spec();
+  s.erase("target");
+  EXPECT_THAT(message(s), HasSubstr("give both or neither"));
+  s = flume_spec();
+  s["bathymetry"] = {{"kind", "slope"}, {"x0", 2.0}, {"x1", 10.0}, {"h1", 0.2}};
+  EXPECT_THAT(message(s), HasSubstr("source.generation: the bed must be flat"));
+  s = flume_spec();
+  s["order"] = 5;
+  EXPECT_THAT(message(s), HasSubstr("source.order: must be even"));
+  s = flume_spec();
+  s["levels"] = 2;
+  EXPECT_THAT(message(s), HasSubstr("source.levels"));
+  s = flume_spec();
+  s["target"] = {{"kind", "fnpf"}};
+  EXPECT_THAT(message(s), HasSubstr("source.target: cannot itself be \"fnpf\""));
+  s = flume_spec();
+  s["solver"] = {{"method", "multigrid"}};
+  EXPECT_THAT(message(s), HasSubstr("source.solver.method"));
+  s = flume_spec();
+  s["bathymetry"] = {{"kind", "table"}, {"x", {0.0, 5.0, 4.0}}, {"h", {0.4, 0.3, 0.2}}};
+  EXPECT_THAT(message(s), HasSubstr("source.bathymetry.x: must be finite and strictly increasing"));
+}
+
+TEST(FnpfSource, InterpolatesTheNodesAndOnlyStepsForward) {
+  auto source = make_source(flume_spec(), 0.4, 9.81);
+  auto& fnpf = dynamic_cast<FnpfSource&>(*source);
+  source->advance_to(6.0);
+  const FnpfModel& m = fnpf.model();
+  // The newest stored level is the model's current state: at a node and at that time the source
+  // returns the node's value.
+  const double t = m.time();
+  const int i = 180;  // x = 9 m
+  EXPECT_NEAR(source->eta(9.0, t), m.eta()[i], 1e-14);
+  // Between nodes and levels: smooth (a Lagrange stencil of 7 columns, cubic in time).
+  const double x = 9.013, tm = 6.005;
+  const double e = source->eta(x, tm);
+  EXPECT_LT(std::abs(e - 0.5 * (source->eta(9.0, tm) + source->eta(9.05, tm))), 0.01);
+  // u_profile equals u() level by level, clamps above the surface and counts those levels.
+  const std::vector<double> z = {-0.39, -0.2, 0.0, e + 0.01};
+  std::vector<double> u(z.size());
+  const std::size_t above = source->u_profile(x, z, tm, u);
+  EXPECT_EQ(above, static_cast<std::size_t>(std::count_if(z.begin(), z.end(), [&](double v) { return v > e; })));
+  for (std::size_t q = 0; q + 1 < z.size(); ++q) {
+    if (z[q] <= e) EXPECT_NEAR(u[q], source->u(x, z[q], tm), 1e-14);
+  }
+  EXPECT_NEAR(u.back(), source->u(x, e, tm), 1e-14);
+  EXPECT_THROW(source->eta(21.0, tm), std::domain_error);
+  EXPECT_THROW(source->u(x, e + 0.01, tm), std::domain_error);
+  EXPECT_THROW(source->eta(x, 1.0), std::domain_error);  // before the stored levels
+  const nlohmann::json d = source->describe();
+  EXPECT_EQ(d["kind"], "fnpf");
+  EXPECT_EQ(d["nx"], 401);
+  EXPECT_NEAR(d["T"].get<double>(), 1.2, 1e-12);
+  EXPECT_GT(d["laplace_solves"].get<long>(), 0);
+}
+
+TEST(FnpfTwoWay, BlendsTheExternalSurfaceWithTheRelaxationFunctionAndLeavesTheMask) {
+  // Synthetic external surface: the model's own eta raised by 1 cm over [8, 12] m, ramp B = 1 m,
+  // mask [9.5, 10.5] m. Expected change f * 1 cm, f = ((x - 8)/B)^3.5 rising, 1 inside, falling.
+  auto source = make_source(flume_spec(), 0.4, 9.81);
+  FnpfModel& m = dynamic_cast<FnpfSource&>(*source).model();
+  source->advance_to(6.0);
+  const std::vector<double> before(m.eta().begin(), m.eta().end());
+  std::vector<double> xs, ext;
+  for (int i = 0; i < m.grid().nx(); ++i) {
+    if (m.grid().x[i] < 7.9 || m.grid().x[i] > 12.1) continue;
+    xs.push_back(m.grid().x[i]);
+    ext.push_back(before[i] + 0.01);
+  }
+  const SurfaceBlend b{8.0, 12.0, 1.0, 9.5, 10.5};
+  const double largest = m.blend_surface(b, xs, ext);
+  EXPECT_NEAR(largest, 0.01, 1e-12);
+  for (int i = 0; i < m.grid().nx(); ++i) {
+    const double x = m.grid().x[i], change = m.eta()[i] - before[i];
+    double f = 0.0;
+    if (x >= 8.0 && x <= 12.0 && !(x >= 9.5 && x <= 10.5)) {
+      const double edge = std::min(x - 8.0, 12.0 - x);
+      f = edge >= 1.0 ? 1.0 : std::pow(edge, 3.5);
+    }
+    ASSERT_NEAR(change, 0.01 * f, 1e-12) << "x = " << x;
+  }
+  // The model runs on from the blended surface (phi_s untouched): 2 periods, finite and bounded.
+  for (int n = 0; n < 100; ++n) m.step();
+  for (double e : m.eta()) ASSERT_LT(std::abs(e), 0.1);
+  EXPECT_THROW(m.blend_surface({8.0, 12.0, 3.0, 0.0, 0.0}, xs, ext), std::invalid_argument);
 }

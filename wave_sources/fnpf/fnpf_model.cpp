@@ -51,7 +51,7 @@ FnpfModel::FnpfModel(FnpfSettings settings, const WaveSource* target)
     factorise(precond_, assemble_laplace(grid_, grid_.high, coef_), "linear Laplace operator");
   } else if (s_.solver.method == LaplaceMethod::gmres) {
     const int w = s_.solver.preconditioner_width;
-    if (w == 3) {  // couples neighbouring columns only: the block Thomas algorithm
+    if (w == 3 && s_.solver.block_lu) {  // couples neighbouring columns only: block Thomas
       block_pc_ = std::make_unique<BlockTridiagonalLU>(assemble_laplace(grid_, grid_.low, coef_),
                                                        grid_.nz());
     } else {
@@ -173,6 +173,7 @@ void FnpfModel::step() {
       y_eta_[i] = eta_[i] + c[stage - 1] * k_eta_[stage - 1][i];
       y_phi_[i] = phi_s_[i] + c[stage - 1] * k_phi_[stage - 1][i];
     }
+    if (s_.relax_every_stage) relax(y_eta_, y_phi_, t_ + c[stage - 1]);
     if (stage == 1 && have_previous_) extrapolate(phi_stage1_, phi_previous_, 0.5);
     if (stage == 3) extrapolate(phi_, phi_stage1_, 1.0);  // phi_ holds stage 3 (t + dt/2)
     solve_laplace(y_eta_, y_phi_);
@@ -186,7 +187,7 @@ void FnpfModel::step() {
   }
   ++steps_;
   t_ = t_start_ + static_cast<double>(steps_ - steps_at_start_) * dt;  // no round-off drift
-  relax();
+  relax(eta_, phi_s_, t_);
   if (!sg_weights_.empty() && steps_ % s_.smoothing.every == 0) {
     savitzky_golay_smooth(eta_, sg_weights_, sg_scratch_);
     savitzky_golay_smooth(phi_s_, sg_weights_, sg_scratch_);
@@ -239,18 +240,19 @@ void FnpfModel::target_surface(const RelaxationZone& z, double t, std::vector<do
   for (double& p : phi_t) p -= num / den;
 }
 
-void FnpfModel::relax() {
-  std::vector<double> eta_t, phi_t;
+void FnpfModel::relax(std::span<double> eta, std::span<double> phi_s, double t) {
+  std::vector<double>& eta_t = relax_eta_;
+  std::vector<double>& phi_t = relax_phi_;
   for (const RelaxationZone& z : zones_) {
     if (z.size() == 0) continue;
     if (z.spec.generation) {
-      target_surface(z, t_, eta_t, phi_t);
+      target_surface(z, t, eta_t, phi_t);
     } else {
       eta_t.assign(z.size(), 0.0);
       phi_t.assign(z.size(), 0.0);
     }
-    z.blend(eta_, eta_t);
-    z.blend(phi_s_, phi_t);
+    z.blend(eta, eta_t);
+    z.blend(phi_s, phi_t);
   }
 }
 

@@ -39,10 +39,12 @@ enum class LaplaceMethod { gmres, direct };
 
 struct LaplaceSolverSettings {
   LaplaceMethod method = LaplaceMethod::gmres;
-  double tolerance = 1e-8;      ///< relative residual ||b - A phi|| / ||b||
+  double tolerance = 1e-6;      ///< relative residual ||b - A phi|| / ||b|| (1e-8 changes eta
+                                ///< at x = 9 m of the flume case by < 1e-4 of H, costs 40 % more)
   int restart = 20;
   int max_iterations = 200;     ///< per solve; not converging is an error
   int preconditioner_width = 3; ///< stencil width of the factorised operator (3: 2nd order)
+  bool block_lu = true;         ///< width 3: block-tridiagonal LU; false: general sparse LU
 };
 
 struct SmoothingSettings {
@@ -61,6 +63,8 @@ struct FnpfSettings {
   SmoothingSettings smoothing;
   std::vector<RelaxationZoneSpec> zones;
   Ramp ramp;                ///< scales the generation target
+  bool relax_every_stage = true;  ///< relax each RK stage's state too (as OceanWave3D), not
+                                  ///< only each step's end
 };
 
 struct LaplaceStats {
@@ -109,7 +113,7 @@ class FnpfModel {
   void rates(std::span<const double> eta, std::span<const double> phi_s, std::span<double> deta,
              std::span<double> dphi);
   void solve_laplace(std::span<const double> eta, std::span<const double> phi_s);
-  void relax();
+  void relax(std::span<double> eta, std::span<double> phi_s, double t);
   void target_surface(const RelaxationZone& z, double t, std::vector<double>& eta_t,
                       std::vector<double>& phi_t) const;
 
@@ -132,7 +136,7 @@ class FnpfModel {
   bool direct_analysed_ = false;
   std::unique_ptr<Gmres> gmres_;
   LaplaceStats stats_;
-  std::vector<double> sg_weights_, sg_scratch_;
+  std::vector<double> sg_weights_, sg_scratch_, relax_eta_, relax_phi_;
   // RK4 stages
   std::vector<double> k_eta_[4], k_phi_[4], y_eta_, y_phi_;
 };

@@ -88,36 +88,68 @@ double FnpfSource::eta(double x, double t) const {
   return e;
 }
 
-double FnpfSource::velocity(double x, double z, double t, bool horizontal) const {
+FnpfSource::Line FnpfSource::line(double x, double t) const {
   const SigmaGrid& g = model_.grid();
-  const double surface = eta(x, t);
-  const Weights tw = time_weights(t);
+  Line l;
+  l.surface = eta(x, t);
+  l.tw = time_weights(t);
   const Window wx = window(g.x, x, g.spec.width);
-  double h = 0.0;
-  for (std::size_t j = 0; j < wx.w.size(); ++j) h += wx.w[j] * g.h[wx.start + j];
-  require_in_water(z, surface, h, horizontal ? "fnpf u" : "fnpf w");
+  l.start = wx.start;
+  l.wx = wx.w;
+  for (std::size_t j = 0; j < l.wx.size(); ++j) l.h += l.wx[j] * g.h[l.start + j];
+  for (int n = 0; n < l.tw.n; ++n) {
+    const Level& lev = ring_[l.tw.level[n]];
+    for (std::size_t j = 0; j < l.wx.size(); ++j) l.eta[n] += l.wx[j] * lev.eta[l.start + j];
+  }
+  return l;
+}
+
+double FnpfSource::at(const Line& l, double z, bool horizontal) const {
+  // Each stored level maps z to sigma with its own surface, interpolates in sigma in each of the
+  // window's columns, then in x; the levels are then combined with the time weights.
+  const SigmaGrid& g = model_.grid();
   double v = 0.0;
-  for (int n = 0; n < tw.n; ++n) {
-    const Level& l = ring_[tw.level[n]];
-    double e = 0.0;
-    for (std::size_t j = 0; j < wx.w.size(); ++j) e += wx.w[j] * l.eta[wx.start + j];
-    const double sigma = std::clamp((z + h) / (e + h), 0.0, 1.0);
+  for (int n = 0; n < l.tw.n; ++n) {
+    const Level& lev = ring_[l.tw.level[n]];
+    const double sigma = std::clamp((z + l.h) / (l.eta[n] + l.h), 0.0, 1.0);
     const Window ws = window(g.sigma, sigma, g.spec.width);
-    const std::vector<double>& field = horizontal ? l.u : l.w;
+    const std::vector<double>& field = horizontal ? lev.u : lev.w;
     double s = 0.0;
-    for (std::size_t j = 0; j < wx.w.size(); ++j) {
-      const int column = g.node(wx.start + static_cast<int>(j), ws.start);
+    for (std::size_t j = 0; j < l.wx.size(); ++j) {
+      const int column = g.node(l.start + static_cast<int>(j), ws.start);
       double c = 0.0;
       for (std::size_t q = 0; q < ws.w.size(); ++q) c += ws.w[q] * field[column + q];
-      s += wx.w[j] * c;
+      s += l.wx[j] * c;
     }
-    v += tw.w[n] * s;
+    v += l.tw.w[n] * s;
   }
   return v;
 }
 
-double FnpfSource::u(double x, double z, double t) const { return velocity(x, z, t, true); }
-double FnpfSource::w(double x, double z, double t) const { return velocity(x, z, t, false); }
+double FnpfSource::u(double x, double z, double t) const {
+  const Line l = line(x, t);
+  require_in_water(z, l.surface, l.h, "fnpf u");
+  return at(l, z, true);
+}
+
+double FnpfSource::w(double x, double z, double t) const {
+  const Line l = line(x, t);
+  require_in_water(z, l.surface, l.h, "fnpf w");
+  return at(l, z, false);
+}
+
+std::size_t FnpfSource::u_profile(double x, std::span<const double> z, double t,
+                                  std::span<double> out) const {
+  const Line l = line(x, t);
+  std::size_t above = 0;
+  for (std::size_t q = 0; q < z.size(); ++q) {
+    if (z[q] > l.surface) ++above;
+    const double zq = std::min(z[q], l.surface);
+    require_in_water(zq, l.surface, l.h, "fnpf u");
+    out[q] = at(l, zq, true);
+  }
+  return above;
+}
 
 bool FnpfSource::ramping(double t) const { return model_.settings().ramp.active(t); }
 

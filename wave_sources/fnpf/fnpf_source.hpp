@@ -25,6 +25,9 @@ class FnpfSource final : public WaveSource {
   double eta(double x, double t) const override;
   double u(double x, double z, double t) const override;
   double w(double x, double z, double t) const override;
+  /// The x- and time-weights once for the whole line (the broker asks for 64+ levels a step).
+  std::size_t u_profile(double x, std::span<const double> z, double t,
+                        std::span<double> out) const override;
   void advance_to(double t) override;
   bool ramping(double t) const override;
   nlohmann::json describe() const override;
@@ -43,9 +46,18 @@ class FnpfSource final : public WaveSource {
     std::array<int, 4> level{};
     std::array<double, 4> w{};
   };
+  /// What every level of one vertical line at (x, t) shares.
+  struct Line {
+    double surface = 0.0, h = 0.0;     // interpolated eta(x, t) and depth h(x) [m]
+    Weights tw;
+    int start = 0;                     // first column of the x-window
+    std::vector<double> wx;            // its Lagrange weights
+    std::array<double, 4> eta{};       // eta(x) at each stored level
+  };
   void record();
   Weights time_weights(double t) const;
-  double velocity(double x, double z, double t, bool horizontal) const;
+  Line line(double x, double t) const;
+  double at(const Line& l, double z, bool horizontal) const;
 
   WaveSourcePtr target_;  // before model_: the model keeps a pointer to it
   FnpfModel model_;

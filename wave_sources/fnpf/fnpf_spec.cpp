@@ -48,7 +48,8 @@ LaplaceSolverSettings read_solver(const JsonFields& parent) {
   LaplaceSolverSettings s;
   if (!parent.has("solver")) return s;
   const JsonFields f(parent.object("solver"), parent.path("solver"));
-  f.only({"method", "tolerance", "restart", "max_iterations", "preconditioner_order"});
+  f.only({"method", "tolerance", "restart", "max_iterations", "preconditioner_order",
+          "preconditioner_lu"});
   const std::string method = f.string_or("method", "gmres");
   if (method == "gmres") {
     s.method = LaplaceMethod::gmres;
@@ -64,6 +65,9 @@ LaplaceSolverSettings read_solver(const JsonFields& parent) {
   const int order = integer_in(f, "preconditioner_order", 2, 2, 10);
   if (order % 2 != 0) f.fail("preconditioner_order", "must be even");
   s.preconditioner_width = order + 1;
+  const std::string lu = f.string_or("preconditioner_lu", "block");
+  if (lu != "block" && lu != "sparse") f.fail("preconditioner_lu", "must be \"block\" or \"sparse\"");
+  s.block_lu = lu == "block";
   return s;
 }
 
