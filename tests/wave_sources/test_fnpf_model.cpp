@@ -289,3 +289,44 @@ TEST(FnpfTwoWay, BlendsTheExternalSurfaceWithTheRelaxationFunctionAndLeavesTheMa
   for (double e : m.eta()) ASSERT_LT(std::abs(e), 0.1);
   EXPECT_THROW(m.blend_surface({8.0, 12.0, 3.0, 0.0, 0.0}, xs, ext), std::invalid_argument);
 }
+
+TEST(FnpfFlume, LinearShoalingOverAMildSlopeFollowsGreensLaw) {
+  // Airy H = 0.01 m, T = 1.5 s from 0.4 m up a 1:100 slope to 0.2 m (x = 10..30 m): the
+  // first-harmonic amplitude on the shallow flat against the linear shoaling coefficient
+  // K_s = sqrt(cg(0.4) / cg(0.2)) = 1.0844, each side the mean of three gauges half a
+  // wavelength apart (the ripple of the ~1.5 % reflection, docs/validation/fnpf/shoaling.md).
+  const double T = 1.5, dt = T / 40.0, omega = 2.0 * std::numbers::pi / T;
+  const nlohmann::json spec = {
+      {"kind", "fnpf"}, {"length", 40.0}, {"dx", 0.1}, {"levels", 9}, {"dt", dt},
+      {"bathymetry", {{"kind", "slope"}, {"x0", 10.0}, {"x1", 30.0}, {"h1", 0.2}}},
+      {"generation", {{"x_begin", 0.0}, {"x_end", 6.0}}},
+      {"absorption", {{"x_begin", 32.0}, {"x_end", 40.0}}},
+      {"target", {{"kind", "airy"}, {"H", 0.01}, {"T", T}}}};
+  auto source = make_source(spec, 0.4, 9.81);
+  const std::vector<double> deep = {7.0, 7.6, 8.2}, shallow = {30.0, 30.6, 31.2};
+  std::vector<std::complex<double>> a(6, 0.0);
+  for (int n = 0; n <= static_cast<int>(std::lround(60.0 / dt)); ++n) {
+    const double t = n * dt;
+    source->advance_to(t);
+    if (t < 40.0 - 1e-9) continue;
+    const std::complex<double> c = std::polar(1.0, -omega * t);
+    for (int j = 0; j < 3; ++j) {
+      a[j] += source->eta(deep[j], t) * c;
+      a[3 + j] += source->eta(shallow[j], t) * c;
+    }
+  }
+  const double a_deep = (std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2])) / 3.0;
+  const double a_shallow = (std::abs(a[3]) + std::abs(a[4]) + std::abs(a[5])) / 3.0;
+  auto cg = [&](double h) {
+    double k = omega * omega / 9.81;
+    for (int i = 0; i < 50; ++i) {
+      k -= (9.81 * k * std::tanh(k * h) - omega * omega) /
+           (9.81 * std::tanh(k * h) + 9.81 * k * h / std::pow(std::cosh(k * h), 2));
+    }
+    return 0.5 * omega / k * (1.0 + 2.0 * k * h / std::sinh(2.0 * k * h));
+  };
+  const double ks = std::sqrt(cg(0.4) / cg(0.2));
+  EXPECT_NEAR(ks, 1.0844, 1e-3);
+  EXPECT_NEAR(a_shallow / a_deep / ks, 1.0, 0.01);
+  RecordProperty("shoaling_ratio", std::to_string(a_shallow / a_deep / ks));
+}
