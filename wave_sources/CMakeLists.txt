@@ -24,6 +24,7 @@ add_library(wb_wave_sources STATIC
   fnpf/block_tridiagonal.cpp
   fnpf/relaxation_zone.cpp
   fnpf/savitzky_golay.cpp
+  fnpf/breaking_filter.cpp
   fnpf/fnpf_model.cpp
   fnpf/fnpf_source.cpp
   fnpf/fnpf_spec.cpp

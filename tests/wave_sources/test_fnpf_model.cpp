@@ -330,3 +330,63 @@ TEST(FnpfFlume, LinearShoalingOverAMildSlopeFollowsGreensLaw) {
   EXPECT_NEAR(a_shallow / a_deep / ks, 1.0, 0.01);
   RecordProperty("shoaling_ratio", std::to_string(a_shallow / a_deep / ks));
 }
+
+namespace {
+
+/// A standing wave of amplitude a in a 2 m basin, 10 periods, breaking filter at beta (0: off).
+struct SteepRun {
+  LaplaceStats stats;
+  std::vector<double> eta;
+};
+
+SteepRun steep_standing_wave(double a, double beta) {
+  FnpfSettings s = basin(81, 9, 2.0, 0.4);
+  s.grid.clustered = true;
+  s.breaking.beta = beta;
+  const double k = std::numbers::pi;
+  s.dt = 2.0 * std::numbers::pi / std::sqrt(9.81 * k * std::tanh(k * 0.4)) / 100.0;
+  FnpfModel m(s, nullptr);
+  std::vector<double> eta(81), phi(81, 0.0);
+  for (int i = 0; i < 81; ++i) eta[i] = a * std::cos(k * m.grid().x[i]);
+  m.set_state(eta, phi, 0.0);
+  for (int n = 0; n < 1000; ++n) m.step();
+  return {m.stats(), {m.eta().begin(), m.eta().end()}};
+}
+
+}  // namespace
+
+TEST(FnpfBreakingFilter, SmoothsOnlyAroundTheNodesThatAccelerateDownFasterThanBetaG) {
+  const int n = 41;
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i) x[i] = 0.05 * i;
+  const Stencils dx = make_mirrored_stencils(x, 7, 1);
+  std::vector<double> w_prev(n, 0.0), w_now(n, 0.0), u(n, 0.0), eta(n), phi(n), scratch;
+  for (int i = 0; i < n; ++i) {
+    eta[i] = (i % 2 ? 0.01 : -0.01);
+    phi[i] = 0.0;
+  }
+  const double dt = 0.01;
+  w_now[20] = -0.6 * 9.81 * dt;  // a = -0.6 g at node 20 only
+  const std::vector<double> before = eta;
+  EXPECT_EQ(breaking_filter({0.7, 5}, 9.81, dt, dx, w_now, w_prev, u, eta, phi, scratch), 0);
+  EXPECT_EQ(eta, before);
+  EXPECT_EQ(breaking_filter({0.5, 5}, 9.81, dt, dx, w_now, w_prev, u, eta, phi, scratch), 1);
+  for (int i = 0; i < n; ++i) {
+    if (i >= 15 && i <= 25) {
+      EXPECT_NEAR(eta[i], 0.0, 1e-15) << i;  // [1/4 1/2 1/4] removes the 2 dx wave
+    } else {
+      EXPECT_EQ(eta[i], before[i]) << i;
+    }
+  }
+}
+
+TEST(FnpfBreakingFilter, CarriesAStandingWaveThePotentialModelCannotAndStaysOffForGentleOnes) {
+  // a = 0.12 m on 0.4 m (ka = 0.38): without the filter the crests sharpen until the Laplace
+  // solve fails (measured: t = 8.7 s); with beta = 0.5 the model runs the 10 periods.
+  EXPECT_THROW(steep_standing_wave(0.12, 0.0), std::runtime_error);
+  const SteepRun filtered = steep_standing_wave(0.12, 0.5);
+  EXPECT_GT(filtered.stats.breaking_filter_steps, 0);
+  for (double e : filtered.eta) ASSERT_TRUE(std::isfinite(e));
+  const SteepRun gentle = steep_standing_wave(0.03, 0.5);
+  EXPECT_EQ(gentle.stats.breaking_filter_steps, 0);
+}

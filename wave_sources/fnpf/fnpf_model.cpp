@@ -77,6 +77,7 @@ void FnpfModel::set_state(std::span<const double> eta, std::span<const double> p
   steps_at_start_ = steps_;
   phi_current_ = false;
   have_previous_ = false;
+  have_w_previous_ = false;
 }
 
 void FnpfModel::solve_laplace(std::span<const double> eta, std::span<const double> phi_s) {
@@ -155,6 +156,18 @@ void FnpfModel::rates(std::span<const double> eta, std::span<const double> phi_s
   }
 }
 
+void FnpfModel::surface_velocities(std::span<const double> phi_s) {
+  // After the first stage's solve: w at the surface and u_s = phi_s,x - w eta_x.
+  const int nx = grid_.nx(), nz = grid_.nz();
+  w_surface_.resize(nx);
+  u_surface_.resize(nx);
+  for (int i = 0; i < nx; ++i) {
+    w_surface_[i] = grid_.high.ds.apply(nz - 1, phi_.data() + static_cast<std::ptrdiff_t>(i) * nz) /
+                    coef_.depth[i];
+    u_surface_[i] = grid_.high.dx.apply(i, phi_s.data()) - w_surface_[i] * eta_x_[i];
+  }
+}
+
 void FnpfModel::step() {
   const int nx = grid_.nx(), n = grid_.size();
   const double dt = s_.dt;
@@ -167,6 +180,7 @@ void FnpfModel::step() {
   if (!phi_current_) solve_laplace(eta_, phi_s_);  // from the last stage's solution
   phi_stage1_ = phi_;
   rates(eta_, phi_s_, k_eta_[0], k_phi_[0]);
+  if (s_.breaking.beta > 0.0) surface_velocities(phi_s_);
   const double c[3] = {0.5 * dt, 0.5 * dt, dt};
   for (int stage = 1; stage < 4; ++stage) {
     for (int i = 0; i < nx; ++i) {
@@ -188,6 +202,18 @@ void FnpfModel::step() {
   ++steps_;
   t_ = t_start_ + static_cast<double>(steps_ - steps_at_start_) * dt;  // no round-off drift
   relax(eta_, phi_s_, t_);
+  if (s_.breaking.beta > 0.0) {
+    if (have_w_previous_) {
+      const int flagged = breaking_filter(s_.breaking, s_.g, dt, grid_.high.dx, w_surface_,
+                                          w_surface_previous_, u_surface_, eta_, phi_s_, sg_scratch_);
+      if (flagged > 0) {
+        ++stats_.breaking_filter_steps;
+        stats_.breaking_filter_nodes += flagged;
+      }
+    }
+    w_surface_previous_.swap(w_surface_);
+    have_w_previous_ = true;
+  }
   if (!sg_weights_.empty() && steps_ % s_.smoothing.every == 0) {
     savitzky_golay_smooth(eta_, sg_weights_, sg_scratch_);
     savitzky_golay_smooth(phi_s_, sg_weights_, sg_scratch_);

@@ -10,8 +10,8 @@
 // the last solutions extrapolated in time; or a
 // sparse LU of the full operator at every stage ("direct"). The linear model (eta = 0 geometry,
 // eta_t = w, phi_s,t = -g eta) solves with the fixed factorised operator.
-// Relaxation zones (relaxation_zone.hpp) act after each step, optional Savitzky-Golay smoothing
-// every n steps.
+// Relaxation zones (relaxation_zone.hpp) act after each RK stage and step; optional
+// Savitzky-Golay smoothing every n steps and a breaking filter (breaking_filter.hpp).
 //
 // Call order: construct; optionally set_state(); then step() repeatedly; velocities() gives
 // u = phi_x + sigma_x phi_s and w = phi_s / d at every node for the current state (its Laplace
@@ -26,6 +26,7 @@
 
 #include "wave_sources/fnpf/bathymetry.hpp"
 #include "wave_sources/fnpf/block_tridiagonal.hpp"
+#include "wave_sources/fnpf/breaking_filter.hpp"
 #include "wave_sources/fnpf/gmres.hpp"
 #include "wave_sources/fnpf/laplace_operator.hpp"
 #include "wave_sources/fnpf/relaxation_zone.hpp"
@@ -61,6 +62,7 @@ struct FnpfSettings {
   bool linear = false;
   LaplaceSolverSettings solver;
   SmoothingSettings smoothing;
+  BreakingFilterSettings breaking;
   std::vector<RelaxationZoneSpec> zones;
   Ramp ramp;                ///< scales the generation target
   bool relax_every_stage = true;  ///< relax each RK stage's state too (as OceanWave3D), not
@@ -73,6 +75,8 @@ struct LaplaceStats {
   int max_iterations = 0;   ///< most in one solve
   double max_residual = 0.0;
   long smoothing_passes = 0;
+  long breaking_filter_steps = 0;  ///< steps in which the breaking filter acted
+  long breaking_filter_nodes = 0;  ///< nodes it flagged, all steps together
 };
 
 /// Two-way hook (paper eqs. 17, 18): eta <- (1 - f) eta + f eta_ext over [x_begin, x_end], with
@@ -112,6 +116,7 @@ class FnpfModel {
  private:
   void rates(std::span<const double> eta, std::span<const double> phi_s, std::span<double> deta,
              std::span<double> dphi);
+  void surface_velocities(std::span<const double> phi_s);
   void solve_laplace(std::span<const double> eta, std::span<const double> phi_s);
   void relax(std::span<double> eta, std::span<double> phi_s, double t);
   void target_surface(const RelaxationZone& z, double t, std::vector<double>& eta_t,
@@ -137,6 +142,8 @@ class FnpfModel {
   std::unique_ptr<Gmres> gmres_;
   LaplaceStats stats_;
   std::vector<double> sg_weights_, sg_scratch_, relax_eta_, relax_phi_;
+  std::vector<double> w_surface_, w_surface_previous_, u_surface_;  // at the steps' starts
+  bool have_w_previous_ = false;
   // RK4 stages
   std::vector<double> k_eta_[4], k_phi_[4], y_eta_, y_phi_;
 };

@@ -161,6 +161,8 @@ nlohmann::json FnpfSource::describe() const {
   d["iterations_per_solve"] = s.solves > 0 ? static_cast<double>(s.iterations) / s.solves : 0.0;
   d["max_iterations"] = s.max_iterations;
   d["smoothing_passes"] = s.smoothing_passes;
+  d["breaking_filter_steps"] = s.breaking_filter_steps;
+  d["breaking_filter_nodes"] = s.breaking_filter_nodes;
   return d;
 }
 

@@ -83,12 +83,23 @@ SmoothingSettings read_smoothing(const JsonFields& parent) {
   return s;
 }
 
+BreakingFilterSettings read_breaking(const JsonFields& parent) {
+  BreakingFilterSettings s;
+  if (!parent.has("breaking")) return s;
+  const JsonFields f(parent.object("breaking"), parent.path("breaking"));
+  f.only({"acceleration", "half_width"});
+  s.beta = f.number_or("acceleration", 0.5);
+  if (!(s.beta > 0.0 && s.beta <= 2.0)) f.fail("acceleration", "must be in (0, 2] (a fraction of g)");
+  s.half_width = integer_in(f, "half_width", 5, 1, 100);
+  return s;
+}
+
 }  // namespace
 
 WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
           "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
-          "solver", "smoothing"});
+          "solver", "smoothing", "breaking"});
   if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
     f.fail("depth", "differs from the scene's depth " + std::to_string(depth) + " m");
   }
@@ -131,6 +142,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   if (f.has("linear") && !f.any("linear").is_boolean()) f.fail("linear", "expected true or false");
   s.solver = read_solver(f);
   s.smoothing = read_smoothing(f);
+  s.breaking = read_breaking(f);
   const double x1 = grid.x0 + grid.length;
   if (f.has("generation")) s.zones.push_back(read_zone(f, "generation", true, grid.x0, x1));
   if (f.has("absorption")) s.zones.push_back(read_zone(f, "absorption", false, grid.x0, x1));
