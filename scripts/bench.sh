@@ -27,6 +27,10 @@ out=docs/benchmarks.md
   echo '```'
   build/bench/bench_cell_list --benchmark_min_time=0.2 2>/dev/null
   echo '```'
+  echo
+  echo "## FNPF model against OceanWave3D (stream-function wave, 20 m flume, one thread)"
+  echo
+  build/bench/bench_fnpf all
 } > "$out.tmp"
 mv "$out.tmp" "$out"
 cat "$out"

@@ -89,9 +89,12 @@ def streamfunction(out):
     a2 = abs(harmonic(t, g["eta"][w], omega, 2)) / abs(harmonic(t, ge["eta"][w], omega, 2))
     height = zero_cross_height(g["eta"][w]) / zero_cross_height(ge["eta"][w])
     mean_level = 1e3 * g["eta"][w].mean()
-    first = (g["t"] >= 24.0 - 1e-9) & (g["t"] < 30.0 - 1e-9)
-    second = g["t"] >= 30.0 - 1e-9
-    drift = 1e3 * (g["eta"][second].mean() - g["eta"][first].mean())
+    # Drift: the 10-period mean of periods 21-30 against that of periods 11-20; and the swing of
+    # 5-period means inside the window (the start-up's long wave ringing between the zones).
+    first = (g["t"] >= 12.0 - 1e-9) & (g["t"] < 24.0 - 1e-9)
+    drift = 1e3 * (g["eta"][w].mean() - g["eta"][first].mean())
+    fives = [1e3 * g["eta"][(g["t"] >= t0 - 1e-9) & (g["t"] < t0 + 6.0 - 1e-9)].mean() for t0 in (24.0, 30.0)]
+    periods = [1e3 * g["eta"][(g["t"] >= p * T - 1e-9) & (g["t"] < (p + 1) * T - 1e-9)].mean() for p in range(30)]
     # u under the crest: per level, the mean over the 10 periods of each period's largest u.
     u_ratio = []
     for z in levels:
@@ -121,7 +124,9 @@ def streamfunction(out):
             ("reflection, three gauges", f"{100 * kr3:.2f} %", "< 2 %"),
             ("reflection, envelope 5-13 m", f"{100 * kr_env:.2f} %", "< 2 %"),
             ("mean level over the 10 periods [mm]", f"{mean_level:+.2f}", ""),
-            ("mean level drift, periods 26-30 vs 21-25 [mm]", f"{drift:+.3f}", "< 1 mm"),
+            ("mean level drift, periods 21-30 vs 11-20 [mm]", f"{drift:+.3f}", "< 1 mm"),
+            ("mean of periods 21-25 and 26-30 [mm]", f"{fives[0]:+.2f}, {fives[1]:+.2f}", ""),
+            ("one-period means, periods 11-30: min .. max [mm]", f"{min(periods[10:]):+.2f} .. {max(periods[10:]):+.2f}", ""),
             ("wall time, 30 periods, 3 gauges x 9 levels [s]", f"{wall:.1f}", "")]
     text = ["# FNPF: stream-function wave in the 20 m flume", "",
             f"`scripts/fnpf_validation.py streamfunction` on {time.strftime('%Y-%m-%d')}: `examples/fnpf_flume/fnpf.json` "
