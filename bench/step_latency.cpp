@@ -262,6 +262,11 @@ int main(int argc, char** argv) {
       {"stokes5", {{"kind", "stokes5"}, {"H", 0.1}, {"T", 1.2}}},
       {"streamfunction N=20", {{"kind", "streamfunction"}, {"H", 0.1}, {"T", 1.2}}},
       {"irregular JONSWAP, 256 components", {{"kind", "irregular"}, {"Hs", 0.08}, {"Tp", 1.2}}},
+      {"fnpf (examples/fnpf_flume: 401 x 9 nodes, dt 0.012 s = 12 coupling steps)",
+       {{"kind", "fnpf"}, {"length", 20.0}, {"dx", 0.05}, {"levels", 9}, {"dt", 0.012},
+        {"generation", {{"x_begin", 0.0}, {"x_end", 4.0}}},
+        {"absorption", {{"x_begin", 14.0}, {"x_end", 20.0}}},
+        {"target", {{"kind", "streamfunction"}, {"H", 0.1}, {"T", 1.2}, {"N", 32}}}}},
   };
   for (const auto& [name, spec] : kinds) {
     std::printf("| %s | %.2f |\n", name, session_logic_us(steps / 4, nullptr, spec));

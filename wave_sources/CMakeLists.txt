@@ -26,6 +26,7 @@ add_library(wb_wave_sources STATIC
   fnpf/savitzky_golay.cpp
   fnpf/breaking_filter.cpp
   fnpf/fnpf_model.cpp
+  fnpf/fnpf_record.cpp
   fnpf/fnpf_source.cpp
   fnpf/fnpf_spec.cpp
 )

@@ -4,7 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <filesystem>
 #include <numbers>
+
+#include <unistd.h>
+
+#include <H5Cpp.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -389,4 +394,45 @@ TEST(FnpfBreakingFilter, CarriesAStandingWaveThePotentialModelCannotAndStaysOffF
   for (double e : filtered.eta) ASSERT_TRUE(std::isfinite(e));
   const SteepRun gentle = steep_standing_wave(0.03, 0.5);
   EXPECT_EQ(gentle.stats.breaking_filter_steps, 0);
+}
+
+TEST(FnpfRecordFile, HoldsEtaEverywhereAtEveryRecordedStepAndRefusesAnUnwritablePath) {
+  const std::string file =
+      (std::filesystem::temp_directory_path() / ("fnpf_record_" + std::to_string(::getpid()) + ".h5")).string();
+  nlohmann::json spec = flume_spec();
+  spec["record"] = {{"file", file}, {"every", 2}};
+  std::vector<double> last;
+  double t_last = 0.0;
+  {
+    auto source = make_source(spec, 0.4, 9.81);
+    auto& fnpf = dynamic_cast<FnpfSource&>(*source);
+    source->advance_to(2.4);
+    EXPECT_EQ(source->describe()["record_rows"].get<long>(), fnpf.model().steps() / 2 + 1);
+    if (fnpf.model().steps() % 2 == 0) {
+      last.assign(fnpf.model().eta().begin(), fnpf.model().eta().end());
+      t_last = fnpf.model().time();
+    }
+  }
+  H5::H5File f(file, H5F_ACC_RDONLY);
+  H5::DataSet eta = f.openDataSet("eta"), t = f.openDataSet("t");
+  hsize_t dims[2];
+  eta.getSpace().getSimpleExtentDims(dims);
+  EXPECT_EQ(dims[1], 401u);
+  std::vector<double> all(dims[0] * dims[1]), times(dims[0]);
+  eta.read(all.data(), H5::PredType::NATIVE_DOUBLE);
+  t.read(times.data(), H5::PredType::NATIVE_DOUBLE);
+  EXPECT_EQ(times[0], 0.0);  // the initial state, then every second step
+  EXPECT_NEAR(times[1], 2 * 0.024, 1e-12);
+  if (!last.empty()) {
+    EXPECT_NEAR(times.back(), t_last, 1e-12);
+    for (std::size_t i = 0; i < 401; ++i) ASSERT_EQ(all[(dims[0] - 1) * 401 + i], last[i]);
+  }
+  std::filesystem::remove(file);
+  spec["record"] = {{"file", "/no/such/dir/x.h5"}};
+  try {
+    make_source(spec, 0.4, 9.81);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("source.record: cannot create the FNPF record"));
+  }
 }

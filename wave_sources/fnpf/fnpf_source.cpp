@@ -9,16 +9,26 @@
 namespace wavebroker::waves::fnpf {
 namespace {
 
+/// The `width` nodes nearest to `at` and their Lagrange interpolation weights
+/// l_j = prod_{m != j} (at - x_m) / (x_j - x_m) (no allocation: this runs per level and query).
 struct Window {
-  int start = 0;
-  std::vector<double> w;
+  int start = 0, n = 0;
+  std::array<double, 16> w{};
+  std::size_t size() const { return static_cast<std::size_t>(n); }
 };
 
 Window window(std::span<const double> nodes, double at, int width) {
-  width = std::min<int>(width, static_cast<int>(nodes.size()));
   Window win;
-  win.start = window_start(nodes, at, width);
-  win.w = fd_weights(at, nodes.subspan(win.start, width), 0);
+  win.n = std::min<int>({width, static_cast<int>(nodes.size()), 16});
+  win.start = window_start(nodes, at, win.n);
+  const double* x = nodes.data() + win.start;
+  for (int j = 0; j < win.n; ++j) {
+    double l = 1.0;
+    for (int m = 0; m < win.n; ++m) {
+      if (m != j) l *= (at - x[m]) / (x[j] - x[m]);
+    }
+    win.w[j] = l;
+  }
   return win;
 }
 
@@ -31,12 +41,18 @@ FnpfSource::FnpfSource(FnpfSettings settings, WaveSourcePtr target, double scene
       depth_(scene_depth),
       description_(std::move(description)) {}
 
+void FnpfSource::record_to(const std::string& file, int every) {
+  record_ = std::make_unique<FnpfRecord>(file, model_.grid().x, model_.grid().h);
+  record_every_ = every;
+}
+
 void FnpfSource::record() {
   newest_ = (newest_ + 1) % static_cast<int>(ring_.size());
   Level& l = ring_[newest_];
   l.t = model_.time();
   l.eta.assign(model_.eta().begin(), model_.eta().end());
   model_.velocities(l.u, l.w);
+  if (record_ && model_.steps() % record_every_ == 0) record_->append(l.t, l.eta);
   count_ = std::min<int>(count_ + 1, static_cast<int>(ring_.size()));
 }
 
@@ -82,7 +98,7 @@ double FnpfSource::eta(double x, double t) const {
   for (int n = 0; n < tw.n; ++n) {
     const Level& l = ring_[tw.level[n]];
     double s = 0.0;
-    for (std::size_t j = 0; j < wx.w.size(); ++j) s += wx.w[j] * l.eta[wx.start + j];
+    for (std::size_t j = 0; j < wx.size(); ++j) s += wx.w[j] * l.eta[wx.start + j];
     e += tw.w[n] * s;
   }
   return e;
@@ -95,7 +111,7 @@ FnpfSource::Line FnpfSource::line(double x, double t) const {
   l.tw = time_weights(t);
   const Window wx = window(g.x, x, g.spec.width);
   l.start = wx.start;
-  l.wx = wx.w;
+  l.wx.assign(wx.w.begin(), wx.w.begin() + wx.n);
   for (std::size_t j = 0; j < l.wx.size(); ++j) l.h += l.wx[j] * g.h[l.start + j];
   for (int n = 0; n < l.tw.n; ++n) {
     const Level& lev = ring_[l.tw.level[n]];
@@ -118,7 +134,7 @@ double FnpfSource::at(const Line& l, double z, bool horizontal) const {
     for (std::size_t j = 0; j < l.wx.size(); ++j) {
       const int column = g.node(l.start + static_cast<int>(j), ws.start);
       double c = 0.0;
-      for (std::size_t q = 0; q < ws.w.size(); ++q) c += ws.w[q] * field[column + q];
+      for (std::size_t q = 0; q < ws.size(); ++q) c += ws.w[q] * field[column + q];
       s += l.wx[j] * c;
     }
     v += l.tw.w[n] * s;
@@ -163,6 +179,7 @@ nlohmann::json FnpfSource::describe() const {
   d["smoothing_passes"] = s.smoothing_passes;
   d["breaking_filter_steps"] = s.breaking_filter_steps;
   d["breaking_filter_nodes"] = s.breaking_filter_nodes;
+  if (record_) d["record_rows"] = record_->rows();
   return d;
 }
 

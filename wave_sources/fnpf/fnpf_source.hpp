@@ -6,11 +6,14 @@
 // newest time levels. The model only steps forward: a time before the stored levels is an error.
 
 #include <array>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "wave_sources/fnpf/fnpf_model.hpp"
+#include "wave_sources/fnpf/fnpf_record.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::waves::fnpf {
@@ -32,6 +35,9 @@ class FnpfSource final : public WaveSource {
   bool ramping(double t) const override;
   nlohmann::json describe() const override;
   double depth() const override { return depth_; }
+
+  /// Writes eta(x) to `file` every `every` steps from now on (fnpf_record.hpp).
+  void record_to(const std::string& file, int every);
 
   FnpfModel& model() { return model_; }
   const FnpfModel& model() const { return model_; }
@@ -63,6 +69,8 @@ class FnpfSource final : public WaveSource {
   FnpfModel model_;
   double depth_;
   nlohmann::json description_;
+  std::unique_ptr<FnpfRecord> record_;
+  int record_every_ = 1;
   std::array<Level, 4> ring_;
   int count_ = 0, newest_ = -1;
 };

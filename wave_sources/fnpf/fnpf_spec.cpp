@@ -99,7 +99,7 @@ BreakingFilterSettings read_breaking(const JsonFields& parent) {
 WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
           "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
-          "solver", "smoothing", "breaking"});
+          "solver", "smoothing", "breaking", "record"});
   if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
     f.fail("depth", "differs from the scene's depth " + std::to_string(depth) + " m");
   }
@@ -214,7 +214,24 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
       if (target_desc.contains(key)) desc[key] = target_desc[key];
     }
   }
-  return std::make_unique<FnpfSource>(std::move(s), std::move(target), depth, std::move(desc));
+  std::string record_file;
+  int record_every = 1;
+  if (f.has("record")) {
+    const JsonFields r(f.object("record"), f.path("record"));
+    r.only({"file", "every"});
+    record_file = r.string("file");
+    record_every = integer_in(r, "every", 1, 1, 1000000);
+    desc["record"] = {{"file", record_file}, {"every", record_every}};
+  }
+  auto source = std::make_unique<FnpfSource>(std::move(s), std::move(target), depth, std::move(desc));
+  if (!record_file.empty()) {
+    try {
+      source->record_to(record_file, record_every);
+    } catch (const std::runtime_error& e) {
+      f.fail("record", e.what());
+    }
+  }
+  return source;
 }
 
 }  // namespace wavebroker::waves::fnpf
