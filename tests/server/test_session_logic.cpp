@@ -8,6 +8,7 @@
 
 #include "support/frames.hpp"
 #include "wave_sources/linear_wave.hpp"
+#include "wave_sources/source_factory.hpp"
 
 namespace wavebroker::server {
 namespace {
@@ -325,6 +326,41 @@ TEST_F(SessionLogicTest, ShutdownCommandAsksTheBrokerToStop) {
   EXPECT_EQ(protocol::decode_bye(bye->payload).reason, "shutdown");
   EXPECT_TRUE(logic.closed());
   EXPECT_TRUE(logic.on_shutdown().frames.empty());  // the broker's later shutdown adds nothing
+}
+
+
+TEST_F(SessionLogicTest, SwapsToTheFnpfModelWithoutAJumpAndThenServesIt) {
+  // The bundled FNPF model as a run-time source: a flume from x = -4 m around the SPH domain
+  // (inlet 0 m, outlet 2.4 m), generation -4..-2 m, absorption 4..8 m. The swap starts it from
+  // rest at t = 0, runs it up to the session's time, and cross-fades into it.
+  const nlohmann::json fnpf = {
+      {"kind", "fnpf"}, {"x0", -4.0}, {"length", 12.0}, {"dx", 0.05}, {"levels", 9}, {"dt", 0.012},
+      {"generation", {{"x_begin", -4.0}, {"x_end", -2.0}}},
+      {"absorption", {{"x_begin", 4.0}, {"x_end", 8.0}}},
+      {"target", {{"kind", "airy"}, {"H", 0.05}, {"T", 1.2}}}};
+  start(airy(0.05, 1.2));
+  double last = 0.0;
+  std::uint64_t k = 0;
+  for (; k < 100; ++k) last = step(k).values.eta_in;
+  const Reply r = only_frame(feed(
+      logic, protocol::Control{{{"command", "swap_source"}, {"source", fnpf}, {"fade_time", 1.0}}}));
+  ASSERT_EQ(protocol::decode_control_reply(r.payload).body["ok"], true);
+  // |d eta/dt| of either wave is at most a w (1 + a few % for the FNPF wave's harmonics).
+  const double bound = 1.2 * 0.025 * 2 * M_PI / 1.2 + 0.05 * M_PI / 2.0;
+  protocol::StepReply s{};
+  for (; k < 300; ++k) {
+    s = step(k);
+    EXPECT_LE(std::abs(s.values.eta_in - last) / 0.01, bound) << "step " << k;
+    last = s.values.eta_in;
+  }
+  // After the fade: exactly what the FNPF source gives on its own.
+  auto reference = waves::make_source(fnpf, 0.4, 9.81);
+  reference->advance_to(s.values.t);
+  EXPECT_DOUBLE_EQ(s.values.eta_in, reference->eta(0.0, s.values.t));
+  EXPECT_DOUBLE_EQ(s.values.u_out[3], reference->u(2.4, scene.outlet.z[3], s.values.t));
+  const auto st = protocol::decode_control_reply(
+      only_frame(feed(logic, protocol::Control{{{"command", "status"}}})).payload).body;
+  EXPECT_EQ(st["source"]["kind"], "fnpf");
 }
 
 }  // namespace
