@@ -16,7 +16,7 @@ wb_test(test_wave_sources wave_sources/test_dispersion.cpp wave_sources/test_lin
   wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp)
 # Measured flume data is read where it lives (../shared/data), never copied into the project.
 target_compile_definitions(test_wave_sources PRIVATE
-  WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data")
+  WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data" WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 wb_test(test_sph sph/test_kernel_eos.cpp sph/test_cell_list.cpp sph/test_interaction.cpp
   sph/test_integrators.cpp sph/test_hydrostatic_tank.cpp sph/test_wall_correction.cpp
   sph/test_open_boundary.cpp)

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <complex>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -15,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "common/input_error.hpp"
+#include "wave_sources/fnpf/fd_stencil.hpp"
 #include "wave_sources/fnpf/fnpf_model.hpp"
 #include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
@@ -68,8 +71,9 @@ TEST(FnpfModel, StillWaterOverASlopingBedStaysStillFor1000Steps) {
   s.bathymetry.h = {0.4, 0.15};
   s.dt = 0.02;
   FnpfModel m(s, nullptr);
-  // A uniform potential is still water too: the solver must return phi = 1 everywhere, which
-  // only holds if the discrete operator (the sloping-bed condition included) annihilates it.
+  // A uniform potential is still water too: the solver must return phi = 1 everywhere and the
+  // stepping must keep it. (Every consistent operator annihilates a constant, so this does not
+  // test the bed condition's coefficients: BedConditionOnASlope does.)
   const std::vector<double> eta(81, 0.0), phi(81, 1.0);
   m.set_state(eta, phi, 0.0);
   for (int n = 0; n < 1000; ++n) m.step();
@@ -86,6 +90,44 @@ TEST(FnpfModel, StillWaterOverASlopingBedStaysStillFor1000Steps) {
     ASSERT_LT(std::abs(u[p]), 1e-11);
     ASSERT_LT(std::abs(w[p]), 1e-11);
   }
+}
+
+TEST(FnpfModel, BedConditionOnASlopeHoldsForAnExactSolution) {
+  // phi = x^2 - z^2 solves Laplace's equation, and over the bed h(x) = c / x its bed condition
+  // phi_z + h_x phi_x = 2h - 2x c/x^2 = 0 holds too. The discrete operator applied to its nodal
+  // values must vanish on interior and bed rows (away from the mirrored wall columns) to the
+  // stencils' truncation error; a wrong bed coefficient leaves an O(1) residual.
+  const double c = 0.4;
+  FnpfSettings s = basin(41, 13, 1.0, 0.4);
+  s.grid.x0 = 1.0;
+  s.grid.clustered = true;
+  for (int i = 0; i < 41; ++i) {
+    s.bathymetry.x.push_back(1.0 + 0.025 * i);
+    s.bathymetry.h.push_back(c / (1.0 + 0.025 * i));
+  }
+  s.bathymetry.x.erase(s.bathymetry.x.begin());  // basin() had put a single flat point first
+  s.bathymetry.h.erase(s.bathymetry.h.begin());
+  const SigmaGrid g = make_sigma_grid(s.grid, s.bathymetry);
+  const std::vector<double> zero(41, 0.0);
+  const LaplaceCoefficients coef = laplace_coefficients(g, zero, zero, zero);
+  std::vector<double> phi(g.size()), out(g.size()), scratch;
+  for (int i = 0; i < 41; ++i) {
+    for (int k = 0; k < g.nz(); ++k) {
+      const double z = g.sigma[k] * g.h[i] - g.h[i];
+      phi[g.node(i, k)] = g.x[i] * g.x[i] - z * z;
+    }
+  }
+  apply_laplace(g, g.high, coef, phi.data(), out.data(), scratch);
+  double interior = 0.0, bed = 0.0;
+  for (int i = 4; i < 37; ++i) {
+    bed = std::max(bed, std::abs(out[g.node(i, 0)]));
+    for (int k = 1; k < g.nz() - 1; ++k) interior = std::max(interior, std::abs(out[g.node(i, k)]));
+  }
+  EXPECT_LT(interior, 1e-7);  // measured 5.8e-9, against |phi_xx| = |phi_zz| = 2
+  EXPECT_LT(bed, 1e-7);       // measured 4.8e-9, against |phi_z| = 2h ~ 0.5
+  std::ostringstream r;
+  r << interior << " " << bed;
+  RecordProperty("residuals", r.str());
 }
 
 TEST(FnpfModel, StandingWaveConvergesAtTheDesignOrderInDx) {
@@ -148,20 +190,27 @@ nlohmann::json flume_spec() {
 
 }  // namespace
 
-TEST(FnpfFlume, StreamFunctionWaveAtNineMetresIsAsAccurateAsOceanWave3D) {
-  // The OceanWave3D anchor (shared notes): same flume, grid and dt; at x = 9 m over the last 10
-  // of 30 periods it kept 0.990 of the first-harmonic amplitude and 0.992 of the height with a
-  // phase error of 1.1 % of T and u under the crest within -1.2..+2.3 %. Asserted: no worse.
-  auto source = make_source(flume_spec(), 0.4, 9.81);
-  auto target = make_source(flume_spec()["target"], 0.4, 9.81);
-  const double T = 1.2, dt = 0.024, x = 9.0;
+/// At x = 9 m over the last 10 of 30 periods: first-harmonic amplitude ratio, its phase error
+/// [T], the mean zero-crossing height ratio, the mean level [m], and u under the crest: at each of
+/// `levels`, the mean over the 10 periods of each period's largest u, against the target's.
+/// (The largest over all 10 is 2 % higher: the wave heights vary by about 1.5 % from one wave to
+/// the next, docs/validation/fnpf.md.)
+struct FlumeFigures {
+  double amplitude = 0.0, phase = 0.0, height = 0.0, mean = 0.0, iterations = 0.0;
+  std::vector<double> levels = {-0.35, -0.2, -0.1, 0.0}, u_ratio;
+};
+
+FlumeFigures measure_flume(const nlohmann::json& spec) {
+  auto source = make_source(spec, 0.4, 9.81);
+  auto target = make_source(spec["target"], 0.4, 9.81);
+  const double T = 1.2, dt = spec["dt"].get<double>(), x = 9.0;
+  FlumeFigures out;
   std::complex<double> h1(0.0), h1t(0.0);
-  double mean = 0.0;
-  int count = 0;
-  // u(z) under the crest: per period, the largest u at each level, model against target.
-  const std::vector<double> levels = {-0.35, -0.2, -0.1, 0.0};
-  std::vector<double> u_max(levels.size(), 0.0), u_max_target(levels.size(), 0.0);
-  for (int n = 0; n <= 1500; ++n) {
+  std::vector<double> series, series_t;
+  const std::size_t nl = out.levels.size();
+  std::vector<double> u_max(10 * nl, 0.0), u_max_target(10 * nl, 0.0);  // [period][level]
+  const int steps = static_cast<int>(std::lround(36.0 / dt));
+  for (int n = 0; n <= steps; ++n) {
     const double t = n * dt;
     source->advance_to(t);
     if (t < 24.0 - 1e-9) continue;
@@ -169,25 +218,86 @@ TEST(FnpfFlume, StreamFunctionWaveAtNineMetresIsAsAccurateAsOceanWave3D) {
     const std::complex<double> c = std::polar(1.0, -2.0 * std::numbers::pi * t / T);
     h1 += e * c;
     h1t += et * c;
-    mean += e;
-    ++count;
-    for (std::size_t j = 0; j < levels.size(); ++j) {
-      if (levels[j] <= e) u_max[j] = std::max(u_max[j], source->u(x, levels[j], t));
-      if (levels[j] <= et) u_max_target[j] = std::max(u_max_target[j], target->u(x, levels[j], t));
+    series.push_back(e);
+    series_t.push_back(et);
+    const auto p = static_cast<std::size_t>(std::min(9.0, std::floor((t - 24.0 + 1e-9) / T)));
+    for (std::size_t j = 0; j < nl; ++j) {
+      const double z = out.levels[j];
+      double& um = u_max[p * nl + j];
+      double& ut = u_max_target[p * nl + j];
+      if (z <= e) um = std::max(um, source->u(x, z, t));
+      if (z <= et) ut = std::max(ut, target->u(x, z, t));
     }
   }
-  const double amplitude_ratio = std::abs(h1) / std::abs(h1t);
-  const double phase_error = std::arg(h1 / h1t) / (2.0 * std::numbers::pi);  // [T]
-  EXPECT_NEAR(amplitude_ratio, 1.0, 0.012);
-  EXPECT_LT(std::abs(phase_error), 0.012);
-  EXPECT_LT(std::abs(mean / count), 1.5e-3);  // [m] mean level (OceanWave3D: -1.1..-1.3 mm)
-  for (std::size_t j = 0; j < levels.size(); ++j) {
-    EXPECT_NEAR(u_max[j] / u_max_target[j], 1.0, 0.023) << "z = " << levels[j];
+  auto height = [](const std::vector<double>& y) {  // mean zero-up-crossing height
+    double m = 0.0, sum = 0.0, hi = -1.0, lo = 1.0;
+    for (double v : y) m += v / static_cast<double>(y.size());
+    int waves = 0;
+    bool started = false;
+    for (std::size_t i = 1; i < y.size(); ++i) {
+      hi = std::max(hi, y[i]);
+      lo = std::min(lo, y[i]);
+      if (y[i - 1] < m && y[i] >= m) {
+        if (started) {
+          sum += hi - lo;
+          ++waves;
+        }
+        started = true;
+        hi = -1.0;
+        lo = 1.0;
+      }
+    }
+    return sum / waves;
+  };
+  out.amplitude = std::abs(h1) / std::abs(h1t);
+  out.phase = std::arg(h1 / h1t) / (2.0 * std::numbers::pi);
+  out.height = height(series) / height(series_t);
+  for (double e : series) out.mean += e / static_cast<double>(series.size());
+  for (std::size_t j = 0; j < nl; ++j) {
+    double a = 0.0, b = 0.0;
+    for (std::size_t p = 0; p < 10; ++p) {
+      a += u_max[p * nl + j];
+      b += u_max_target[p * nl + j];
+    }
+    out.u_ratio.push_back(a / b);
   }
-  const nlohmann::json d = source->describe();
-  EXPECT_LT(d["iterations_per_solve"].get<double>(), 12.0);
-  RecordProperty("amplitude_ratio", std::to_string(amplitude_ratio));
-  RecordProperty("phase_error_T", std::to_string(phase_error));
+  out.iterations = source->describe()["iterations_per_solve"].get<double>();
+  return out;
+}
+
+TEST(FnpfFlume, StreamFunctionWaveAtNineMetresIsAsAccurateAsOceanWave3D) {
+  // The OceanWave3D anchor (shared notes): same flume, grid and dt (0.024 s); at x = 9 m over the
+  // last 10 of 30 periods it kept 0.990 of the first-harmonic amplitude and 0.992 of the height
+  // with a phase error of 1.1 % of T and u under the crest within -1.2..+2.3 %. Asserted: no
+  // worse (measured 0.990, 0.992, -1.10 %, u within 2.3 %).
+  const FlumeFigures f = measure_flume(flume_spec());
+  EXPECT_NEAR(f.amplitude, 1.0, 0.012);
+  EXPECT_NEAR(f.height, 1.0, 0.008);
+  EXPECT_LT(std::abs(f.phase), 0.012);
+  EXPECT_LT(std::abs(f.mean), 1.5e-3);  // [m] mean level (OceanWave3D: -1.1..-1.3 mm)
+  for (std::size_t j = 0; j < f.levels.size(); ++j) {
+    EXPECT_NEAR(f.u_ratio[j], 1.0, 0.023) << "z = " << f.levels[j];
+  }
+  EXPECT_LT(f.iterations, 12.0);
+  RecordProperty("amplitude_ratio", std::to_string(f.amplitude));
+  RecordProperty("phase_error_T", std::to_string(f.phase));
+}
+
+TEST(FnpfFlume, TheExampleSpecMeetsTheIssueTargetsAtNineMetres) {
+  // examples/fnpf_flume/fnpf.json (dt = 0.012 s): the issue's targets at x = 9 m over the last
+  // 10 of 30 periods: height within 1 %, phase error under 1 % of T, u under the crest within
+  // 2 % (measured 0.9985, -0.88 %, -1.2..-0.3 %; the mean-level drift and the reflection are
+  // measured by scripts/fnpf_validation.py).
+  std::ifstream in(std::string(WAVEBROKER_ROOT_DIR) + "/examples/fnpf_flume/fnpf.json");
+  ASSERT_TRUE(in) << "examples/fnpf_flume/fnpf.json";
+  const FlumeFigures f = measure_flume(nlohmann::json::parse(in));
+  EXPECT_NEAR(f.height, 1.0, 0.01);
+  EXPECT_LT(std::abs(f.phase), 0.01);
+  for (std::size_t j = 0; j < f.levels.size(); ++j) {
+    EXPECT_NEAR(f.u_ratio[j], 1.0, 0.02) << "z = " << f.levels[j];
+  }
+  RecordProperty("height_ratio", std::to_string(f.height));
+  RecordProperty("phase_error_T", std::to_string(f.phase));
 }
 
 TEST(FnpfSpec, RefusesWhatTheModelCannotRunNamingTheKey) {
@@ -227,6 +337,28 @@ TEST(FnpfSpec, RefusesWhatTheModelCannotRunNamingTheKey) {
   s["solver"] = {{"method", "multigrid"}};
   EXPECT_THAT(message(s), HasSubstr("source.solver.method"));
   s = flume_spec();
+  s["generation"] = {{"x_begin", 0.0}, {"x_end", 0.1}};
+  EXPECT_THAT(message(s), HasSubstr("source.generation: the zone must span at least 4 columns"));
+  s = flume_spec();
+  s["absorption"] = {{"x_begin", 3.0}, {"x_end", 20.0}};
+  EXPECT_THAT(message(s), HasSubstr("source.absorption: overlaps the generation zone"));
+  s = flume_spec();
+  s["generation"] = {{"x_begin", 0.0}, {"x_end", 18.0}};
+  s.erase("absorption");
+  s["bathymetry"] = {{"kind", "beji_battjes"}};
+  EXPECT_THAT(message(s), HasSubstr("source.generation: the bed must be flat"));  // bar inside
+  s = flume_spec();
+  s["dt"] = 1e-9;
+  EXPECT_THAT(message(s), HasSubstr("source.dt"));
+  s = flume_spec();
+  s["dx"] = 0.0002;  // 100,000 cells
+  EXPECT_THAT(message(s), HasSubstr("source.dx: must divide the length"));
+  s = flume_spec();
+  s["nx"] = 40001;
+  s.erase("dx");
+  s["levels"] = 13;
+  EXPECT_THAT(message(s), HasSubstr("source.levels: the grid has 520013 nodes, more than the 500000"));
+  s = flume_spec();
   s["bathymetry"] = {{"kind", "table"}, {"x", {0.0, 5.0, 4.0}}, {"h", {0.4, 0.3, 0.2}}};
   EXPECT_THAT(message(s), HasSubstr("source.bathymetry.x: must be finite and strictly increasing"));
 }
@@ -241,10 +373,21 @@ TEST(FnpfSource, InterpolatesTheNodesAndOnlyStepsForward) {
   const double t = m.time();
   const int i = 180;  // x = 9 m
   EXPECT_NEAR(source->eta(9.0, t), m.eta()[i], 1e-14);
-  // Between nodes and levels: smooth (a Lagrange stencil of 7 columns, cubic in time).
+  // Between nodes, at a stored level: the 7-column Lagrange interpolant of the nodes, exactly.
+  {
+    const double xq = 9.013;
+    std::vector<double> nodes, values;
+    for (int j = 177; j <= 183; ++j) {
+      nodes.push_back(m.grid().x[j]);
+      values.push_back(m.eta()[j]);
+    }
+    const auto w = fd_weights(xq, nodes, 0);
+    double expected = 0.0;
+    for (int j = 0; j < 7; ++j) expected += w[j] * values[j];
+    EXPECT_NEAR(source->eta(xq, t), expected, 1e-14);
+  }
   const double x = 9.013, tm = 6.005;
   const double e = source->eta(x, tm);
-  EXPECT_LT(std::abs(e - 0.5 * (source->eta(9.0, tm) + source->eta(9.05, tm))), 0.01);
   // u_profile equals u() level by level, clamps above the surface and counts those levels.
   const std::vector<double> z = {-0.39, -0.2, 0.0, e + 0.01};
   std::vector<double> u(z.size());
@@ -310,10 +453,10 @@ TEST(FnpfFlume, LinearShoalingOverAMildSlopeFollowsGreensLaw) {
   auto source = make_source(spec, 0.4, 9.81);
   const std::vector<double> deep = {7.0, 7.6, 8.2}, shallow = {30.0, 30.6, 31.2};
   std::vector<std::complex<double>> a(6, 0.0);
-  for (int n = 0; n <= static_cast<int>(std::lround(60.0 / dt)); ++n) {
+  for (int n = 0; n < static_cast<int>(std::lround(60.0 / dt)); ++n) {  // t in [40.5, 60): 13 T
     const double t = n * dt;
     source->advance_to(t);
-    if (t < 40.0 - 1e-9) continue;
+    if (t < 40.5 - 1e-9) continue;
     const std::complex<double> c = std::polar(1.0, -omega * t);
     for (int j = 0; j < 3; ++j) {
       a[j] += source->eta(deep[j], t) * c;

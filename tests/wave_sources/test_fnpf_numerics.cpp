@@ -30,7 +30,8 @@ TEST(FdWeights, ReproduceTheClassicCentredAndOneSidedFormulas) {
 }
 
 TEST(FdWeights, ObservedOrderOnClusteredNodesIsTheStencilWidthMinusOne) {
-  // d/dx sin(x) at x0 on a non-uniform 7-node stencil shrunk by 2: error ratio 2^6.
+  // d/dx sin(x) at x0 on a non-uniform 7-node stencil shrunk by 2: error ratio 2^6 (scales large
+  // enough that the truncation error, not round-off, is measured).
   auto error = [](double scale) {
     std::vector<double> x;
     for (int j = 0; j < 7; ++j) x.push_back(0.3 + scale * std::sin(0.2 * j + 0.1 * j * j));
@@ -39,11 +40,12 @@ TEST(FdWeights, ObservedOrderOnClusteredNodesIsTheStencilWidthMinusOne) {
     for (int j = 0; j < 7; ++j) d += w[j] * std::sin(x[j]);
     return std::abs(d - std::cos(0.3 + scale * 0.5));
   };
-  const double order = std::log2(error(0.1) / error(0.05));
-  EXPECT_NEAR(order, 7.0, 0.5);  // 7 nodes, first derivative at an arbitrary point: order 6..7
+  const double order = std::log2(error(0.8) / error(0.4));
+  EXPECT_NEAR(order, 6.0, 0.5);  // 7 nodes, first derivative at an arbitrary point: order 6
+  EXPECT_GT(error(0.4), 1e-11);  // still truncation, far above round-off
 }
 
-TEST(MirroredStencils, OddDerivativesVanishAtWallsAndEvenFunctionsAreExact) {
+TEST(MirroredStencils, OddDerivativesVanishAtWallsAndEvenFunctionsKeepTheCentredAccuracy) {
   const int n = 21;
   std::vector<double> x(n), f(n);
   for (int i = 0; i < n; ++i) {

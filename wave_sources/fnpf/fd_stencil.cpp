@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <stdexcept>
 
 namespace wavebroker::waves::fnpf {
 
@@ -57,7 +58,9 @@ Stencils make_stencils(std::span<const double> nodes, int width, int m) {
 
 Stencils make_mirrored_stencils(std::span<const double> nodes, int width, int m) {
   const int n = static_cast<int>(nodes.size());
-  assert(n >= width && width % 2 == 1);
+  if (n < width || width % 2 == 0) {
+    throw std::invalid_argument("make_mirrored_stencils: needs an odd width of at most the node count");
+  }
   const double dx = (nodes.back() - nodes.front()) / (n - 1);
   const int half = width / 2;
   std::vector<double> offsets(width);

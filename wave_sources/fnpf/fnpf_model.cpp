@@ -28,6 +28,10 @@ void factorise(Eigen::SparseLU<Eigen::SparseMatrix<double>>& lu,
 FnpfModel::FnpfModel(FnpfSettings settings, const WaveSource* target)
     : s_(std::move(settings)), target_(target), grid_(make_sigma_grid(s_.grid, s_.bathymetry)) {
   const int nx = grid_.nx(), n = grid_.size();
+  if (!(s_.dt > 0.0) || s_.solver.restart < 1 || s_.solver.max_iterations < 1 ||
+      s_.smoothing.every < 1 || !(s_.g > 0.0)) {
+    throw std::invalid_argument("fnpf: dt, g, restart, max_iterations and smoothing.every must be positive");
+  }
   for (const RelaxationZoneSpec& z : s_.zones) {
     zones_.emplace_back(z, grid_.x);
     if (z.generation && target_ == nullptr) {

@@ -47,13 +47,25 @@ void FnpfSource::record_to(const std::string& file, int every) {
 }
 
 void FnpfSource::record() {
+  // Filled aside and swapped in: a solve that throws leaves the stored levels as they were.
+  Level next;
+  next.t = model_.time();
+  next.eta.assign(model_.eta().begin(), model_.eta().end());
+  model_.velocities(next.u, next.w);
   newest_ = (newest_ + 1) % static_cast<int>(ring_.size());
   Level& l = ring_[newest_];
-  l.t = model_.time();
-  l.eta.assign(model_.eta().begin(), model_.eta().end());
-  model_.velocities(l.u, l.w);
+  l = std::move(next);
   if (record_ && model_.steps() % record_every_ == 0) record_->append(l.t, l.eta);
   count_ = std::min<int>(count_ + 1, static_cast<int>(ring_.size()));
+}
+
+void FnpfSource::refresh_newest() {
+  if (count_ == 0) return;
+  Level next;
+  next.t = model_.time();
+  next.eta.assign(model_.eta().begin(), model_.eta().end());
+  model_.velocities(next.u, next.w);
+  ring_[newest_] = std::move(next);
 }
 
 void FnpfSource::advance_to(double t) {

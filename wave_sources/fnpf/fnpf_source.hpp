@@ -39,7 +39,11 @@ class FnpfSource final : public WaveSource {
   /// Writes eta(x) to `file` every `every` steps from now on (fnpf_record.hpp).
   void record_to(const std::string& file, int every);
 
+  /// The model itself (the two-way hook, tests). A change to its state through it shows in the
+  /// source's answers after refresh_newest() (the newest stored level) or the next step.
   FnpfModel& model() { return model_; }
+  /// Re-reads the newest stored level from the model's current state (same time).
+  void refresh_newest();
   const FnpfModel& model() const { return model_; }
 
  private:

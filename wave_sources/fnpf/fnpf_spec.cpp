@@ -60,7 +60,7 @@ LaplaceSolverSettings read_solver(const JsonFields& parent) {
   }
   s.tolerance = f.number_or("tolerance", s.tolerance);
   if (!(s.tolerance >= 1e-14 && s.tolerance <= 1e-2)) f.fail("tolerance", "must be in [1e-14, 1e-2]");
-  s.restart = integer_in(f, "restart", s.restart, 2, 200);
+  s.restart = integer_in(f, "restart", s.restart, 2, 100);
   s.max_iterations = integer_in(f, "max_iterations", s.max_iterations, 1, 100000);
   const int order = integer_in(f, "preconditioner_order", 2, 2, 10);
   if (order % 2 != 0) f.fail("preconditioner_order", "must be even");
@@ -107,6 +107,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   s.g = g;
   SigmaGridSpec& grid = s.grid;
   grid.x0 = f.number_or("x0", 0.0);
+  if (!(std::abs(grid.x0) <= 1e6)) f.fail("x0", "must be within +-1e6 m");
   grid.length = f.number("length");
   if (!(grid.length > 0.0 && grid.length < 1e5)) f.fail("length", "must be in (0, 1e5) m");
   const int order = integer_in(f, "order", 6, 2, 10);
@@ -117,19 +118,22 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     const double dx = f.number("dx");
     if (!(dx > 0.0)) f.fail("dx", "must be positive [m]");
     const double cells = grid.length / dx;
-    if (!(cells <= 200000.0) || std::abs(cells - std::round(cells)) > 1e-6 * cells) {
-      f.fail("dx", "must divide the length " + std::to_string(grid.length) + " m into at most 200000 cells");
+    if (!(cells <= 50000.0) || std::abs(cells - std::round(cells)) > 1e-6 * cells) {
+      f.fail("dx", "must divide the length " + std::to_string(grid.length) + " m into at most 50000 cells");
     }
     grid.nx = static_cast<int>(std::round(cells)) + 1;
   } else {
-    grid.nx = integer_in(f, "nx", 0, 2, 200001);
+    grid.nx = integer_in(f, "nx", 0, 2, 50001);
   }
   if (grid.nx < grid.width) {
     f.fail(f.has("dx") ? "dx" : "nx", "gives " + std::to_string(grid.nx) + " columns, fewer than the " +
                                           std::to_string(grid.width) + " of one stencil");
   }
   grid.nz = integer_in(f, "levels", 9, 3, 64);
-  if (static_cast<double>(grid.nx) * grid.nz > 4e6) f.fail("levels", "the grid exceeds 4e6 nodes");
+  if (static_cast<double>(grid.nx) * grid.nz > 5e5) {
+    f.fail("levels", "the grid has " + std::to_string(grid.nx * grid.nz) +
+                         " nodes, more than the 500000 this 2-D model is meant for");
+  }
   const std::string clustering = f.string_or("clustering", "sine");
   if (clustering != "sine" && clustering != "uniform") {
     f.fail("clustering", "must be \"sine\" (towards the surface) or \"uniform\"");
@@ -146,6 +150,17 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   const double x1 = grid.x0 + grid.length;
   if (f.has("generation")) s.zones.push_back(read_zone(f, "generation", true, grid.x0, x1));
   if (f.has("absorption")) s.zones.push_back(read_zone(f, "absorption", false, grid.x0, x1));
+  const double dx_grid = grid.length / (grid.nx - 1);
+  for (const RelaxationZoneSpec& z : s.zones) {
+    const char* key = z.generation ? "generation" : "absorption";
+    if (z.x_end - z.x_begin < 4.0 * dx_grid) {
+      f.fail(key, "the zone must span at least 4 columns (" + std::to_string(4.0 * dx_grid) + " m)");
+    }
+  }
+  if (s.zones.size() == 2 && s.zones[0].x_end > s.zones[1].x_begin &&
+      s.zones[1].x_end > s.zones[0].x_begin) {
+    f.fail("absorption", "overlaps the generation zone");
+  }
 
   WaveSourcePtr target;
   nlohmann::json target_desc;
@@ -155,10 +170,14 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   }
   if (f.has("target")) {
     const RelaxationZoneSpec& zone = s.zones.front();
-    const double h0 = s.bathymetry(zone.x_begin), h1 = s.bathymetry(zone.x_end);
-    if (std::abs(h0 - depth) > 1e-9 || std::abs(h1 - depth) > 1e-9) {
-      f.fail("generation", "the bed must be flat at the scene's depth over the generation zone");
+    // Piecewise linear: flat over the zone iff flat at its ends and at every table point inside.
+    bool flat = std::abs(s.bathymetry(zone.x_begin) - depth) <= 1e-9 &&
+                std::abs(s.bathymetry(zone.x_end) - depth) <= 1e-9;
+    for (std::size_t j = 0; j < s.bathymetry.x.size(); ++j) {
+      const double xj = s.bathymetry.x[j];
+      if (xj > zone.x_begin && xj < zone.x_end && std::abs(s.bathymetry.h[j] - depth) > 1e-9) flat = false;
     }
+    if (!flat) f.fail("generation", "the bed must be flat at the scene's depth over the generation zone");
     const nlohmann::json& ts = f.object("target");
     if (ts.contains("kind") && ts["kind"] == "fnpf") f.fail("target", "cannot itself be \"fnpf\"");
     target = make_source(ts, depth, g, f.path("target"));
@@ -189,11 +208,19 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   if (f.has("dt") && f.has("courant")) f.fail("dt", "give \"dt\" or \"courant\", not both");
   if (f.has("dt")) {
     s.dt = f.number("dt");
-    if (!(s.dt > 0.0 && s.dt < 1e3)) f.fail("dt", "must be positive [s]");
+    if (!(s.dt >= 1e-5 && s.dt < 1e3)) f.fail("dt", "must be in [1e-5, 1e3) s");
   } else {
     const double cr = f.number_or("courant", 0.8);
-    if (!(cr > 0.0 && cr <= 4.0)) f.fail("courant", "must be in (0, 4]");
+    if (!(cr >= 0.01 && cr <= 4.0)) f.fail("courant", "must be in [0.01, 4]");
     s.dt = cr * dx / celerity;
+  }
+  // GMRES keeps restart + 1 basis vectors and as many preconditioned ones; the block LU three
+  // dense levels x levels blocks per column: refuse what would not fit in a few GB.
+  const double bytes = 8.0 * grid.nx * grid.nz * (2.0 * (s.solver.restart + 1) + 20.0) +
+                       8.0 * 3.0 * grid.nx * grid.nz * grid.nz;
+  if (bytes > 2e9) {
+    f.fail("solver", "this grid and restart need about " + std::to_string(bytes / 1e9) +
+                         " GB; use fewer columns, levels or a smaller restart");
   }
 
   nlohmann::json desc = {{"kind", "fnpf"},

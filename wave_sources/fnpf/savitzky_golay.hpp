@@ -2,7 +2,7 @@
 // Savitzky-Golay smoothing (Savitzky & Golay 1964): the value at a node replaced by that of the
 // least-squares polynomial of degree `order` through the `points` (odd) nodes centred on it. On a
 // uniform grid the weights are fixed; OceanWave3D's usual setting is 13 points, degree 10. Nodes
-// closer than points/2 to an end are left as they are (they lie in the relaxation zones).
+// closer than points/2 to an end are left as they are (usually inside a relaxation zone).
 
 #include <span>
 #include <vector>

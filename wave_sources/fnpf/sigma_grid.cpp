@@ -1,6 +1,6 @@
 #include "wave_sources/fnpf/sigma_grid.hpp"
 
-#include <cassert>
+#include <stdexcept>
 #include <cmath>
 #include <numbers>
 
@@ -17,7 +17,10 @@ DerivativeStencils make_derivatives(const std::vector<double>& x, const std::vec
 }
 
 SigmaGrid make_sigma_grid(const SigmaGridSpec& spec, const Bathymetry& bathymetry) {
-  assert(spec.nx >= spec.width && spec.nz >= 3 && spec.width >= 3 && spec.width % 2 == 1);
+  if (!(spec.nx >= spec.width && spec.nz >= 3 && spec.width >= 3 && spec.width % 2 == 1 &&
+        spec.length > 0.0)) {
+    throw std::invalid_argument("fnpf grid: needs nx >= stencil width (odd, >= 3), nz >= 3, length > 0");
+  }
   SigmaGrid g;
   g.spec = spec;
   g.dx = spec.length / (spec.nx - 1);

@@ -52,7 +52,7 @@ struct SigmaGrid {
 DerivativeStencils make_derivatives(const std::vector<double>& x, const std::vector<double>& sigma,
                                     int width);
 
-/// Asserts on impossible specs (checked by the spec reader before).
+/// Throws std::invalid_argument on impossible specs (the spec reader checks them before).
 SigmaGrid make_sigma_grid(const SigmaGridSpec& spec, const Bathymetry& bathymetry);
 
 }  // namespace wavebroker::waves::fnpf
