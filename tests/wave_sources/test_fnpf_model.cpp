@@ -579,3 +579,74 @@ TEST(FnpfRecordFile, HoldsEtaEverywhereAtEveryRecordedStepAndRefusesAnUnwritable
     EXPECT_THAT(e.what(), HasSubstr("source.record: cannot create the FNPF record"));
   }
 }
+
+namespace {
+
+FnpfSettings current_flume(double current, bool bump) {
+  FnpfSettings s = basin(201, 9, 20.0, 0.4);
+  s.grid.clustered = true;
+  if (bump) {
+    s.bathymetry.x = {7.0, 9.0, 11.0, 13.0};
+    s.bathymetry.h = {0.4, 0.3, 0.3, 0.4};
+  }
+  s.dt = 0.04;
+  s.current = current;
+  s.zones = {{0.0, 4.0, false, true, RelaxationShape::polynomial, 3.5},
+             {16.0, 20.0, false, false, RelaxationShape::polynomial, 3.5}};
+  return s;
+}
+
+}  // namespace
+
+TEST(FnpfCurrent, AUniformCurrentOverAFlatBedIsAnExactSteadyState) {
+  FnpfModel m(current_flume(0.2, false), nullptr);
+  for (int n = 0; n < 250; ++n) m.step();
+  for (double e : m.eta()) ASSERT_LT(std::abs(e), 1e-12);
+  std::vector<double> u, w;
+  m.velocities(u, w);
+  for (std::size_t p = 0; p < u.size(); ++p) {
+    ASSERT_NEAR(u[p], 0.2, 1e-12);
+    ASSERT_NEAR(w[p], 0.0, 1e-12);
+  }
+}
+
+TEST(FnpfCurrent, SteadyFlowOverABumpFollowsBernoulliAndContinuity) {
+  // q = 0.2 m/s x 0.4 m through flux walls, over a bump to 0.3 m: on its flat top u (0.3 + eta)
+  // = q and u^2/2 + g eta = 0.2^2/2 give eta = -1.625 mm. The model's eta at x = 10 m, averaged
+  // over 10-60 s (a long wave rings between the zones, +-0.7 mm): measured -1.584 mm.
+  FnpfModel m(current_flume(0.2, true), nullptr);
+  double sum = 0.0;
+  int n = 0;
+  while (m.time() < 60.0 - 1e-9) {
+    m.step();
+    if (m.time() > 10.0) {
+      sum += m.eta()[100];
+      ++n;
+    }
+  }
+  EXPECT_NEAR(sum / n, -1.625e-3, 0.05 * 1.625e-3);
+}
+
+TEST(FnpfCurrent, TheTargetMustCarryTheFlumesCurrent) {
+  auto message = [](nlohmann::json spec) {
+    try {
+      make_source(spec, 0.4, 9.81);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  nlohmann::json s = flume_spec();
+  s["current"] = 0.1;
+  EXPECT_THAT(message(s), HasSubstr("source.current: the flume's current"));  // target has 0
+  s["target"]["current_value"] = 0.1;
+  s["length"] = 8.0;  // small: only the spec is checked here
+  s["absorption"] = {{"x_begin", 5.0}, {"x_end", 8.0}};
+  EXPECT_EQ(message(s), "no error");
+  s["target"] = {{"kind", "airy"}, {"H", 0.05}, {"T", 1.2}};
+  EXPECT_THAT(message(s), HasSubstr("airy and irregular targets carry none"));
+  s = flume_spec();
+  s["current"] = 0.1;
+  s["linear"] = true;
+  EXPECT_THAT(message(s), HasSubstr("source.current: needs the nonlinear model"));
+}

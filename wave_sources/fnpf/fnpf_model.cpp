@@ -67,6 +67,23 @@ FnpfModel::FnpfModel(FnpfSettings settings, const WaveSource* target)
   if (s_.smoothing.points > 0) {
     sg_weights_ = savitzky_golay_weights(s_.smoothing.points, s_.smoothing.order);
   }
+  if (s_.current != 0.0) {
+    if (s_.linear) throw std::invalid_argument("fnpf: a current needs the nonlinear model");
+    // The base flow Phi(x), Phi_x = q / h, q = U h(x0) (the same flux through every section and
+    // through both end walls); the model's unknowns are phi' = phi - Phi, whose equations get
+    // -(c_xx Phi_xx + c_x Phi_x) on the right (sigma-derivatives of Phi vanish).
+    const double q = s_.current * grid_.h[0];
+    current_u_.resize(nx);
+    current_b_.assign(n, 0.0);
+    for (int i = 0; i < nx; ++i) {
+      current_u_[i] = q / grid_.h[i];
+      const double phi_xx = -q * grid_.hx[i] / (grid_.h[i] * grid_.h[i]);
+      for (int k = 0; k < grid_.nz(); ++k) {
+        const int p = grid_.node(i, k);
+        current_b_[p] = -(coef_.c_xx[p] * phi_xx + coef_.c_x[p] * current_u_[i]);
+      }
+    }
+  }
 }
 
 void FnpfModel::set_state(std::span<const double> eta, std::span<const double> phi_surface,
@@ -87,6 +104,7 @@ void FnpfModel::set_state(std::span<const double> eta, std::span<const double> p
 void FnpfModel::solve_laplace(std::span<const double> eta, std::span<const double> phi_s) {
   const int nx = grid_.nx(), n = grid_.size();
   laplace_rhs(grid_, phi_s, b_.data());
+  for (std::size_t p = 0; p < current_b_.size(); ++p) b_[p] += current_b_[p];
   ++stats_.solves;
   if (s_.linear) {
     Eigen::Map<Vec>(phi_.data(), n) = precond_.solve(Eigen::Map<const Vec>(b_.data(), n));
@@ -153,10 +171,13 @@ void FnpfModel::rates(std::span<const double> eta, std::span<const double> phi_s
       continue;
     }
     const double ex = eta_x_[i];
-    const double px = grid_.high.dx.apply(i, phi_s.data());
+    const double base = current_u_.empty() ? 0.0 : current_u_[i];  // Phi_x of a current
+    const double px = base + grid_.high.dx.apply(i, phi_s.data());
     const double q = 1.0 + ex * ex;
     deta[i] = -ex * px + w * q;                                  // (Z1)
-    dphi[i] = -g * eta[i] - 0.5 * (px * px - w * w * q);         // (Z2)
+    // (Z2), less the constant U^2 / 2 of the current at x0 (a Bernoulli constant is arbitrary;
+    // this one keeps still water with a current still)
+    dphi[i] = -g * eta[i] - 0.5 * (px * px - s_.current * s_.current - w * w * q);
   }
 }
 
@@ -168,7 +189,8 @@ void FnpfModel::surface_velocities(std::span<const double> phi_s) {
   for (int i = 0; i < nx; ++i) {
     w_surface_[i] = grid_.high.ds.apply(nz - 1, phi_.data() + static_cast<std::ptrdiff_t>(i) * nz) /
                     coef_.depth[i];
-    u_surface_[i] = grid_.high.dx.apply(i, phi_s.data()) - w_surface_[i] * eta_x_[i];
+    const double base = current_u_.empty() ? 0.0 : current_u_[i];
+    u_surface_[i] = base + grid_.high.dx.apply(i, phi_s.data()) - w_surface_[i] * eta_x_[i];
   }
 }
 
@@ -245,7 +267,9 @@ void FnpfModel::target_surface(const RelaxationZone& z, double t, std::vector<do
     const double e = target_->eta(x, t);
     const double ex = (target_->eta(x + kDelta, t) - target_->eta(x - kDelta, t)) / (2.0 * kDelta);
     eta_t[j] = r * e;
-    f[j] = r * (target_->u(x, e, t) + target_->w(x, e, t) * ex);
+    // phi_s' = phi_s - Phi: the target's surface slope less the current's base flow
+    f[j] = r * (target_->u(x, e, t) + target_->w(x, e, t) * ex) -
+           (current_u_.empty() ? 0.0 : current_u_[z.first + j]);
   }
   const double dx = grid_.dx;
   for (int j = 0; j + 1 < n; ++j) {
@@ -299,7 +323,8 @@ void FnpfModel::velocities(std::vector<double>& u, std::vector<double>& w) {
     for (int k = 0; k < nz; ++k) {
       const int p = grid_.node(i, k);
       const double ps = grid_.high.ds.apply(k, col);
-      u[p] = grid_.high.dx.apply(i, phi_.data() + k, nz) + coef_.sigma_x[p] * ps;
+      u[p] = (current_u_.empty() ? 0.0 : current_u_[i]) + grid_.high.dx.apply(i, phi_.data() + k, nz) +
+             coef_.sigma_x[p] * ps;
       w[p] = ps / coef_.depth[i];
     }
   }

@@ -65,6 +65,8 @@ struct FnpfSettings {
   BreakingFilterSettings breaking;
   std::vector<RelaxationZoneSpec> zones;
   Ramp ramp;                ///< scales the generation target
+  double current = 0.0;     ///< [m/s] depth-mean current at x0 through the flume (flux walls at
+                            ///< both ends carrying q = current h(x0)); 0: reflective walls
   bool relax_every_stage = true;  ///< relax each RK stage's state too (as OceanWave3D), not
                                   ///< only each step's end
 };
@@ -79,6 +81,9 @@ struct LaplaceStats {
   long breaking_filter_nodes = 0;  ///< nodes it flagged, all steps together
 };
 
+/// A current (FnpfSettings::current): phi = Phi(x) + phi', Phi_x = q / h(x), and the model's
+/// phi_s is phi_s' = phi_s - Phi; velocities() and FnpfSource return the full u.
+///
 /// Two-way hook (paper eqs. 17, 18): eta <- (1 - f) eta + f eta_ext over [x_begin, x_end], with
 /// f = ((x - x_begin)/B)^3.5 rising over the first B metres, f = ((x_end - x)/B)^3.5 falling over
 /// the last B, f = 1 between, and f = 0 in the mask [mask_begin, mask_end] (none when equal).
@@ -102,7 +107,7 @@ class FnpfModel {
   const SigmaGrid& grid() const { return grid_; }
   const FnpfSettings& settings() const { return s_; }
   std::span<const double> eta() const { return eta_; }
-  std::span<const double> phi_surface() const { return phi_s_; }
+  std::span<const double> phi_surface() const { return phi_s_; }  ///< less Phi with a current
   const LaplaceStats& stats() const { return stats_; }
 
   /// u, w [m/s] at every node (index grid().node(i, k)) for the current state.
@@ -143,6 +148,7 @@ class FnpfModel {
   LaplaceStats stats_;
   std::vector<double> sg_weights_, sg_scratch_, relax_eta_, relax_phi_;
   std::vector<double> w_surface_, w_surface_previous_, u_surface_;  // at the steps' starts
+  std::vector<double> current_u_, current_b_;  // a current's Phi_x per column, its rhs per node
   bool have_w_previous_ = false;
   // RK4 stages
   std::vector<double> k_eta_[4], k_phi_[4], y_eta_, y_phi_;

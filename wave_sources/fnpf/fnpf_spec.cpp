@@ -99,7 +99,7 @@ BreakingFilterSettings read_breaking(const JsonFields& parent) {
 WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
           "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
-          "solver", "smoothing", "breaking", "record"});
+          "solver", "smoothing", "breaking", "record", "current"});
   if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
     f.fail("depth", "differs from the scene's depth " + std::to_string(depth) + " m");
   }
@@ -144,6 +144,9 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
                      : make_bathymetry({{"kind", "flat"}}, depth, f.path("bathymetry"));
   s.linear = f.has("linear") && f.any("linear").is_boolean() ? f.any("linear").get<bool>() : false;
   if (f.has("linear") && !f.any("linear").is_boolean()) f.fail("linear", "expected true or false");
+  s.current = f.number_or("current", 0.0);
+  if (!(std::abs(s.current) <= 2.0)) f.fail("current", "must be within +-2 m/s");
+  if (s.current != 0.0 && s.linear) f.fail("current", "needs the nonlinear model (\"linear\": false)");
   s.solver = read_solver(f);
   s.smoothing = read_smoothing(f);
   s.breaking = read_breaking(f);
@@ -182,6 +185,16 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     if (ts.contains("kind") && ts["kind"] == "fnpf") f.fail("target", "cannot itself be \"fnpf\"");
     target = make_source(ts, depth, g, f.path("target"));
     target_desc = target->describe();
+    const double target_current =
+        target_desc.contains("current_value") && target_desc["current_value"].is_number()
+            ? target_desc["current_value"].get<double>()
+            : 0.0;
+    if (std::abs(target_current - s.current) > 1e-9 ||
+        (s.current != 0.0 && !target_desc.contains("current_value"))) {
+      f.fail("current", "the flume's current (" + std::to_string(s.current) +
+                            " m/s) and the target's Eulerian current must agree (give the target \"current\": "
+                            "\"eulerian\" and \"current_value\" equal to it; airy and irregular targets carry none)");
+    }
     if (target_desc.value("current", "") == "mass_transport") {
       f.fail("target",
              "\"current\": \"mass_transport\" gives the wave a return current that a closed flume "
@@ -234,6 +247,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
                          {"order", order},
                          {"unknowns", grid.nx * grid.nz},
                          {"linear", s.linear},
+                         {"current", s.current},
                          {"ramp", s.ramp.duration}};
   if (!target_desc.is_null()) {
     desc["target"] = target_desc;
