@@ -267,9 +267,10 @@ void FnpfModel::target_surface(const RelaxationZone& z, double t, std::vector<do
     const double e = target_->eta(x, t);
     const double ex = (target_->eta(x + kDelta, t) - target_->eta(x - kDelta, t)) / (2.0 * kDelta);
     eta_t[j] = r * e;
-    // phi_s' = phi_s - Phi: the target's surface slope less the current's base flow
-    f[j] = r * (target_->u(x, e, t) + target_->w(x, e, t) * ex) -
-           (current_u_.empty() ? 0.0 : current_u_[z.first + j]);
+    // phi_s' = phi_s - Phi: the target's surface slope less the current's base flow; the ramp
+    // scales the wave only (the current runs from t = 0)
+    const double base = current_u_.empty() ? 0.0 : current_u_[z.first + j];
+    f[j] = r * (target_->u(x, e, t) + target_->w(x, e, t) * ex - base);
   }
   const double dx = grid_.dx;
   for (int j = 0; j + 1 < n; ++j) {
