@@ -399,6 +399,11 @@ nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
     reply["ok"] = false;
     reply["error"] = e.what();
     logger("session")->warn("session {}: swap_source rejected: {}", id_, e.what());
+  } catch (const std::exception& e) {  // the new source failed while reaching t (e.g. a model
+    reply["ok"] = false;               // that went unstable): the old one keeps serving
+    reply["error"] = std::string("control.source: the new source failed to reach t = ") +
+                     std::to_string(t_next_) + " s: " + e.what();
+    logger("session")->warn("session {}: swap_source rejected: {}", id_, e.what());
   }
   return reply;
 }

@@ -363,5 +363,22 @@ TEST_F(SessionLogicTest, SwapsToTheFnpfModelWithoutAJumpAndThenServesIt) {
   EXPECT_EQ(st["source"]["kind"], "fnpf");
 }
 
+TEST_F(SessionLogicTest, AnFnpfSwapThatWouldStallTheBrokerIsRefusedAndTheOldSourceRuns) {
+  // At t = 1 s a model started from rest must catch up 1 s first; with max_catch_up 0.5 s the
+  // swap is refused with the reason, and the running Airy wave is served on unchanged.
+  nlohmann::json fnpf = {{"kind", "fnpf"}, {"x0", -4.0}, {"length", 12.0}, {"dx", 0.05},
+                         {"levels", 9}, {"dt", 0.012}, {"max_catch_up", 0.5}};
+  start(airy(0.05, 1.2));
+  std::uint64_t k = 0;
+  for (; k < 100; ++k) step(k);
+  const Reply r = only_frame(feed(logic, protocol::Control{{{"command", "swap_source"}, {"source", fnpf}}}));
+  const auto body = protocol::decode_control_reply(r.payload).body;
+  EXPECT_EQ(body["ok"], false);
+  EXPECT_THAT(body["error"].get<std::string>(), HasSubstr("max_catch_up"));
+  const auto s = step(k);
+  waves::LinearWave reference({0.05, 1.2, 0.4, 9.81, 0.0, 1, 0.0});
+  EXPECT_DOUBLE_EQ(s.values.eta_in, reference.eta(0.0, s.values.t));
+}
+
 }  // namespace
 }  // namespace wavebroker::server

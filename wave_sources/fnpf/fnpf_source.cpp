@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/input_error.hpp"
 #include "wave_sources/fnpf/fd_stencil.hpp"
 
 namespace wavebroker::waves::fnpf {
@@ -35,8 +36,9 @@ Window window(std::span<const double> nodes, double at, int width) {
 }  // namespace
 
 FnpfSource::FnpfSource(FnpfSettings settings, WaveSourcePtr target, double scene_depth,
-                       nlohmann::json description)
-    : target_(std::move(target)),
+                       nlohmann::json description, double max_catch_up)
+    : max_catch_up_(max_catch_up),
+      target_(std::move(target)),
       model_(std::move(settings), target_.get()),
       depth_(scene_depth),
       description_(std::move(description)) {}
@@ -71,6 +73,15 @@ void FnpfSource::refresh_newest() {
 void FnpfSource::advance_to(double t) {
   if (count_ == 0) record();
   const double dt = model_.settings().dt;
+  if (t - model_.time() > max_catch_up_) {
+    // One call that would step the model far ahead (a swap or a hello at a late time: the model
+    // starts from rest at t = 0) stalls whoever asked, the broker's other sessions included.
+    throw InputError("fnpf: reaching t = " + std::to_string(t) + " s from the model's " +
+                     std::to_string(model_.time()) + " s means " +
+                     std::to_string(static_cast<long>((t - model_.time()) / dt)) +
+                     " steps in one go, more than \"max_catch_up\" = " + std::to_string(max_catch_up_) +
+                     " s of simulated time allows; raise it, or start with the fnpf source from t = 0");
+  }
   while (ring_[newest_].t < t + 1.5 * dt) {
     model_.step();
     record();

@@ -22,8 +22,10 @@ class FnpfSource final : public WaveSource {
  public:
   /// `target` drives the generation zone (may be null without one); `description` is the spec's
   /// own summary for describe().
+  /// advance_to refuses (InputError) to step more than `max_catch_up` [s] of simulated time in
+  /// one call.
   FnpfSource(FnpfSettings settings, WaveSourcePtr target, double scene_depth,
-             nlohmann::json description);
+             nlohmann::json description, double max_catch_up = 600.0);
 
   double eta(double x, double t) const override;
   double u(double x, double z, double t) const override;
@@ -69,6 +71,7 @@ class FnpfSource final : public WaveSource {
   Line line(double x, double t) const;
   double at(const Line& l, double z, bool horizontal) const;
 
+  double max_catch_up_;
   WaveSourcePtr target_;  // before model_: the model keeps a pointer to it
   FnpfModel model_;
   double depth_;

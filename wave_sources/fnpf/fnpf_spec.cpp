@@ -99,7 +99,7 @@ BreakingFilterSettings read_breaking(const JsonFields& parent) {
 WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
           "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
-          "solver", "smoothing", "breaking", "record", "current"});
+          "solver", "smoothing", "breaking", "record", "current", "max_catch_up"});
   if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
     f.fail("depth", "differs from the scene's depth " + std::to_string(depth) + " m");
   }
@@ -264,7 +264,11 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     record_every = integer_in(r, "every", 1, 1, 1000000);
     desc["record"] = {{"file", record_file}, {"every", record_every}};
   }
-  auto source = std::make_unique<FnpfSource>(std::move(s), std::move(target), depth, std::move(desc));
+  const double max_catch_up = f.number_or("max_catch_up", 600.0);
+  if (!(max_catch_up > 0.0)) f.fail("max_catch_up", "must be positive [s]");
+  desc["max_catch_up"] = max_catch_up;
+  auto source = std::make_unique<FnpfSource>(std::move(s), std::move(target), depth, std::move(desc),
+                                             max_catch_up);
   if (!record_file.empty()) {
     try {
       source->record_to(record_file, record_every);
