@@ -25,6 +25,7 @@
 
 #include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
+#include "wave_sources/zero_crossing.hpp"
 
 using namespace wavebroker::waves;
 
@@ -86,23 +87,9 @@ Result run(const Row& r) {
   for (double e : series) mean += e;
   mean /= static_cast<double>(series.size());
   out.mean_mm = 1e3 * mean;
-  double sum = 0.0, hi = -1.0, lo = 1.0;
-  int waves = 0;
-  bool started = false;
-  for (std::size_t i = 1; i < series.size(); ++i) {
-    hi = std::max(hi, series[i]);
-    lo = std::min(lo, series[i]);
-    if (series[i - 1] - mean < 0.0 && series[i] - mean >= 0.0) {
-      if (started) {
-        sum += hi - lo;
-        ++waves;
-      }
-      started = true;
-      hi = -1.0;
-      lo = 1.0;
-    }
-  }
-  out.height = waves > 0 ? sum / waves / 0.1 : 0.0;
+  ZeroUpCrossings crossings;  // about the series' own mean level
+  for (double e : series) crossings.add(e - mean);
+  out.height = crossings.mean_height() / 0.1;
   return out;
 }
 

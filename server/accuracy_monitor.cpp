@@ -15,23 +15,6 @@ double ratio(double a, double b) { return b > 0.0 ? a / b : kNaN; }
 
 }  // namespace
 
-void AccuracyMonitor::Crossings::add(double eta) {
-  // An up-crossing of z = 0 between the previous sample and this one ends a wave (if one began).
-  if (have_prev && prev < 0.0 && eta >= 0.0) {
-    if (have_crossing) {
-      sum_H += hi - lo;
-      ++waves;
-    }
-    have_crossing = true;
-    hi = lo = eta;
-  } else {
-    hi = std::max(hi, eta);
-    lo = std::min(lo, eta);
-  }
-  prev = eta;
-  have_prev = true;
-}
-
 AccuracyMonitor::AccuracyMonitor(std::size_t n_gauge, double window, double h)
     : window_(window), h_(h), gauges_(n_gauge) {
   assert(window > 0.0 && h > 0.0);
@@ -100,14 +83,14 @@ void AccuracyMonitor::close() {
     c.rms_target = s.n ? std::sqrt(s.target2 / n) : kNaN;
     c.waves_measured = s.measured.waves;
     c.waves_target = s.target.waves;
-    c.H_measured = s.measured.waves ? s.measured.sum_H / s.measured.waves : kNaN;
-    c.H_target = s.target.waves ? s.target.sum_H / s.target.waves : kNaN;
+    c.H_measured = s.measured.mean_height();
+    c.H_target = s.target.mean_height();
     c.k_d = s.measured.waves && s.target.waves ? ratio(c.H_measured, c.H_target) : kNaN;
     // Start the next window; the crossing trackers keep the wave in progress.
     s.n = s.non_finite = 0;
     s.e = s.e2 = s.max_e = s.target2 = 0.0;
-    s.measured.sum_H = s.target.sum_H = 0.0;
-    s.measured.waves = s.target.waves = 0;
+    s.measured.clear_totals();
+    s.target.clear_totals();
   }
   last_.reflection_in = gauges_.empty() ? kNaN : ratio(last_.gauges[0].rms_error,
                                                        last_.gauges[0].rms_target);

@@ -31,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "wave_sources/zero_crossing.hpp"
+
 namespace wavebroker::server {
 
 /// Figures of one gauge over one window; NaN where there was nothing to measure.
@@ -71,18 +73,10 @@ class AccuracyMonitor {
   std::size_t n_gauge() const { return gauges_.size(); }
 
  private:
-  /// Zero-up-crossing wave heights of one signal, carried across windows.
-  struct Crossings {
-    double prev = 0.0, hi = 0.0, lo = 0.0;
-    bool have_prev = false, have_crossing = false;
-    double sum_H = 0.0;
-    std::uint32_t waves = 0;
-    void add(double eta);
-  };
   struct Sums {
     std::uint64_t n = 0, non_finite = 0;
     double e2 = 0.0, e = 0.0, max_e = 0.0, target2 = 0.0;
-    Crossings measured, target;
+    waves::ZeroUpCrossings measured, target;  // carried across windows
     double start = -std::numeric_limits<double>::infinity();
   };
   void close();

@@ -15,6 +15,7 @@ add_library(wb_wave_sources STATIC
   replay_wave.cpp
   sample_table.cpp
   cross_fade.cpp
+  zero_crossing.cpp
   source_factory.cpp
   fnpf/fd_stencil.cpp
   fnpf/bathymetry.cpp

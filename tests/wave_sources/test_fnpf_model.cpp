@@ -21,6 +21,7 @@
 #include "wave_sources/fnpf/fnpf_model.hpp"
 #include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
+#include "wave_sources/zero_crossing.hpp"
 
 using namespace wavebroker;
 using namespace wavebroker::waves;
@@ -188,6 +189,16 @@ nlohmann::json flume_spec() {
           {"target", {{"kind", "streamfunction"}, {"H", 0.1}, {"T", 1.2}, {"N", 32}}}};
 }
 
+/// The InputError message make_source gives for `spec`, or "no error".
+std::string spec_error(const nlohmann::json& spec) {
+  try {
+    make_source(spec, 0.4, 9.81);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 }  // namespace
 
 /// At x = 9 m over the last 10 of 30 periods: first-harmonic amplitude ratio, its phase error
@@ -230,24 +241,11 @@ FlumeFigures measure_flume(const nlohmann::json& spec) {
     }
   }
   auto height = [](const std::vector<double>& y) {  // mean zero-up-crossing height
-    double m = 0.0, sum = 0.0, hi = -1.0, lo = 1.0;
+    double m = 0.0;
     for (double v : y) m += v / static_cast<double>(y.size());
-    int waves = 0;
-    bool started = false;
-    for (std::size_t i = 1; i < y.size(); ++i) {
-      hi = std::max(hi, y[i]);
-      lo = std::min(lo, y[i]);
-      if (y[i - 1] < m && y[i] >= m) {
-        if (started) {
-          sum += hi - lo;
-          ++waves;
-        }
-        started = true;
-        hi = -1.0;
-        lo = 1.0;
-      }
-    }
-    return sum / waves;
+    ZeroUpCrossings c;  // about the series' own mean level
+    for (double v : y) c.add(v - m);
+    return c.mean_height();
   };
   out.amplitude = std::abs(h1) / std::abs(h1t);
   out.phase = std::arg(h1 / h1t) / (2.0 * std::numbers::pi);
@@ -301,66 +299,58 @@ TEST(FnpfFlume, TheExampleSpecMeetsTheIssueTargetsAtNineMetres) {
 }
 
 TEST(FnpfSpec, RefusesWhatTheModelCannotRunNamingTheKey) {
-  auto message = [](nlohmann::json spec) {
-    try {
-      make_source(spec, 0.4, 9.81);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   nlohmann::json s = flume_spec();
   s["target"]["current"] = "mass_transport";
-  EXPECT_THAT(message(s), HasSubstr("source.target: \"current\": \"mass_transport\""));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.target: \"current\": \"mass_transport\""));
   s = flume_spec();
   s["dx"] = 0.03;
-  EXPECT_THAT(message(s), HasSubstr("source.dx: must divide the length"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.dx: must divide the length"));
   s = flume_spec();
   s["absorption"]["x_end"] = 25.0;
-  EXPECT_THAT(message(s), HasSubstr("source.absorption.x_end: the zone must lie inside"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.absorption.x_end: the zone must lie inside"));
   s = flume_spec();
   s.erase("target");
-  EXPECT_THAT(message(s), HasSubstr("give both or neither"));
+  EXPECT_THAT(spec_error(s), HasSubstr("give both or neither"));
   s = flume_spec();
   s["bathymetry"] = {{"kind", "slope"}, {"x0", 2.0}, {"x1", 10.0}, {"h1", 0.2}};
-  EXPECT_THAT(message(s), HasSubstr("source.generation: the bed must be flat"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.generation: the bed must be flat"));
   s = flume_spec();
   s["order"] = 5;
-  EXPECT_THAT(message(s), HasSubstr("source.order: must be even"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.order: must be even"));
   s = flume_spec();
   s["levels"] = 2;
-  EXPECT_THAT(message(s), HasSubstr("source.levels"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.levels"));
   s = flume_spec();
   s["target"] = {{"kind", "fnpf"}};
-  EXPECT_THAT(message(s), HasSubstr("source.target: cannot itself be \"fnpf\""));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.target: cannot itself be \"fnpf\""));
   s = flume_spec();
   s["solver"] = {{"method", "multigrid"}};
-  EXPECT_THAT(message(s), HasSubstr("source.solver.method"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.solver.method"));
   s = flume_spec();
   s["generation"] = {{"x_begin", 0.0}, {"x_end", 0.1}};
-  EXPECT_THAT(message(s), HasSubstr("source.generation: the zone must span at least 4 columns"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.generation: the zone must span at least 4 columns"));
   s = flume_spec();
   s["absorption"] = {{"x_begin", 3.0}, {"x_end", 20.0}};
-  EXPECT_THAT(message(s), HasSubstr("source.absorption: overlaps the generation zone"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.absorption: overlaps the generation zone"));
   s = flume_spec();
   s["generation"] = {{"x_begin", 0.0}, {"x_end", 18.0}};
   s.erase("absorption");
   s["bathymetry"] = {{"kind", "beji_battjes"}};
-  EXPECT_THAT(message(s), HasSubstr("source.generation: the bed must be flat"));  // bar inside
+  EXPECT_THAT(spec_error(s), HasSubstr("source.generation: the bed must be flat"));  // bar inside
   s = flume_spec();
   s["dt"] = 1e-9;
-  EXPECT_THAT(message(s), HasSubstr("source.dt"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.dt"));
   s = flume_spec();
   s["dx"] = 0.0002;  // 100,000 cells
-  EXPECT_THAT(message(s), HasSubstr("source.dx: must divide the length"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.dx: must divide the length"));
   s = flume_spec();
   s["nx"] = 40001;
   s.erase("dx");
   s["levels"] = 13;
-  EXPECT_THAT(message(s), HasSubstr("source.levels: the grid has 520013 nodes, more than the 500000"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.levels: the grid has 520013 nodes, more than the 500000"));
   s = flume_spec();
   s["bathymetry"] = {{"kind", "table"}, {"x", {0.0, 5.0, 4.0}}, {"h", {0.4, 0.3, 0.2}}};
-  EXPECT_THAT(message(s), HasSubstr("source.bathymetry.x: must be finite and strictly increasing"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.bathymetry.x: must be finite and strictly increasing"));
 }
 
 TEST(FnpfSource, InterpolatesTheNodesAndOnlyStepsForward) {
@@ -394,7 +384,9 @@ TEST(FnpfSource, InterpolatesTheNodesAndOnlyStepsForward) {
   const std::size_t above = source->u_profile(x, z, tm, u);
   EXPECT_EQ(above, static_cast<std::size_t>(std::count_if(z.begin(), z.end(), [&](double v) { return v > e; })));
   for (std::size_t q = 0; q + 1 < z.size(); ++q) {
-    if (z[q] <= e) EXPECT_NEAR(u[q], source->u(x, z[q], tm), 1e-14);
+    if (z[q] <= e) {
+      EXPECT_NEAR(u[q], source->u(x, z[q], tm), 1e-14);
+    }
   }
   EXPECT_NEAR(u.back(), source->u(x, e, tm), 1e-14);
   EXPECT_THROW(source->eta(21.0, tm), std::domain_error);
@@ -628,25 +620,17 @@ TEST(FnpfCurrent, SteadyFlowOverABumpFollowsBernoulliAndContinuity) {
 }
 
 TEST(FnpfCurrent, TheTargetMustCarryTheFlumesCurrent) {
-  auto message = [](nlohmann::json spec) {
-    try {
-      make_source(spec, 0.4, 9.81);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   nlohmann::json s = flume_spec();
   s["current"] = 0.1;
-  EXPECT_THAT(message(s), HasSubstr("source.current: the flume's current"));  // target has 0
+  EXPECT_THAT(spec_error(s), HasSubstr("source.current: the flume's current"));  // target has 0
   s["target"]["current_value"] = 0.1;
   s["length"] = 8.0;  // small: only the spec is checked here
   s["absorption"] = {{"x_begin", 5.0}, {"x_end", 8.0}};
-  EXPECT_EQ(message(s), "no error");
+  EXPECT_EQ(spec_error(s), "no error");
   s["target"] = {{"kind", "airy"}, {"H", 0.05}, {"T", 1.2}};
-  EXPECT_THAT(message(s), HasSubstr("airy and irregular targets carry none"));
+  EXPECT_THAT(spec_error(s), HasSubstr("airy and irregular targets carry none"));
   s = flume_spec();
   s["current"] = 0.1;
   s["linear"] = true;
-  EXPECT_THAT(message(s), HasSubstr("source.current: needs the nonlinear model"));
+  EXPECT_THAT(spec_error(s), HasSubstr("source.current: needs the nonlinear model"));
 }

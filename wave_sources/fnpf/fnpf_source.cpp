@@ -109,12 +109,17 @@ FnpfSource::Weights FnpfSource::time_weights(double t) const {
   return out;
 }
 
-double FnpfSource::eta(double x, double t) const {
+void FnpfSource::require_inside(double x) const {
   const SigmaGrid& g = model_.grid();
   if (x < g.x.front() - 1e-9 || x > g.x.back() + 1e-9) {
     throw std::domain_error("fnpf: x = " + std::to_string(x) + " m is outside the model's flume [" +
                             std::to_string(g.x.front()) + ", " + std::to_string(g.x.back()) + "] m");
   }
+}
+
+double FnpfSource::eta(double x, double t) const {
+  const SigmaGrid& g = model_.grid();
+  require_inside(x);
   const Weights tw = time_weights(t);
   const Window wx = window(g.x, x, g.spec.width);
   double e = 0.0;
@@ -129,8 +134,8 @@ double FnpfSource::eta(double x, double t) const {
 
 FnpfSource::Line FnpfSource::line(double x, double t) const {
   const SigmaGrid& g = model_.grid();
+  require_inside(x);
   Line l;
-  l.surface = eta(x, t);
   l.tw = time_weights(t);
   const Window wx = window(g.x, x, g.spec.width);
   l.start = wx.start;
@@ -139,6 +144,7 @@ FnpfSource::Line FnpfSource::line(double x, double t) const {
   for (int n = 0; n < l.tw.n; ++n) {
     const Level& lev = ring_[l.tw.level[n]];
     for (std::size_t j = 0; j < l.wx.size(); ++j) l.eta[n] += l.wx[j] * lev.eta[l.start + j];
+    l.surface += l.tw.w[n] * l.eta[n];  // what eta(x, t) gives, without its second pass
   }
   return l;
 }

@@ -69,6 +69,7 @@ class FnpfSource final : public WaveSource {
   void record();
   Weights time_weights(double t) const;
   Line line(double x, double t) const;
+  void require_inside(double x) const;  ///< std::domain_error outside the model's flume
   double at(const Line& l, double z, bool horizontal) const;
 
   double max_catch_up_;
