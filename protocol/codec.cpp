@@ -127,6 +127,27 @@ AbsorptionSettings absorption_from(const json& j, const std::string& path) {
   return a;
 }
 
+json two_way_json(const TwoWaySettings& t) {
+  json j = {{"relax_width", t.relax_width}, {"filter_width", t.filter_width}};
+  if (t.mask_end > t.mask_begin) j["mask"] = {t.mask_begin, t.mask_end};
+  return j;
+}
+
+TwoWaySettings two_way_from(const json& j, const std::string& path) {
+  JsonFields f(j, path);
+  f.only({"relax_width", "mask", "filter_width"});
+  TwoWaySettings t;
+  t.relax_width = f.number("relax_width");
+  t.filter_width = f.number_or("filter_width", 0.0);
+  if (f.has("mask")) {
+    const std::vector<double> m = f.numbers("mask", 2);
+    if (m.size() != 2) f.fail("mask", "expected [x_begin, x_end] [m]");
+    t.mask_begin = m[0];
+    t.mask_end = m[1];
+  }
+  return t;
+}
+
 json values_json(const BoundaryValues& v) {
   return {{"t", v.t}, {"eta_in", v.eta_in}, {"u_in", v.u_in}, {"u_out", v.u_out},
           {"eta_target", v.eta_target}};
@@ -182,6 +203,7 @@ Bytes encode(const Hello& m) {
                 {"gauge_x", s.gauge_x},
                 {"two_way_x", s.two_way_x}};
   if (s.absorption) scene["absorption"] = absorption_json(*s.absorption);
+  if (s.two_way) scene["two_way"] = two_way_json(*s.two_way);
   json j = {{"protocol_version", m.protocol_version},
             {"client_name", m.client_name},
             {"scene", scene}};
@@ -200,7 +222,7 @@ Hello decode_hello(ByteSpan payload) {
     if (m.client_name.size() > 256) f.fail("client_name", "longer than 256 characters");
     JsonFields s(f.object("scene"), "hello.scene");
     s.only({"g", "depth", "dp", "dt_coupling", "t_start", "inlet", "outlet", "gauge_x", "two_way_x",
-            "absorption"});
+            "absorption", "two_way"});
     m.scene.g = s.number_or("g", 9.81);
     m.scene.depth = s.number("depth");
     m.scene.dp = s.number("dp");
@@ -213,6 +235,7 @@ Hello decode_hello(ByteSpan payload) {
     if (s.has("absorption")) {
       m.scene.absorption = absorption_from(s.object("absorption"), "hello.scene.absorption");
     }
+    if (s.has("two_way")) m.scene.two_way = two_way_from(s.object("two_way"), "hello.scene.two_way");
     if (f.has("source")) {
       m.source = f.any("source");
       if (!m.source.is_object()) f.fail("source", "expected a wave-source spec object");
@@ -451,6 +474,25 @@ void check_absorption(const AbsorptionSettings& a, std::size_t n_gauge) {
   }
 }
 
+// Two-way coupling needs an increasing stretch of samples longer than both relaxation ends.
+void check_two_way(const TwoWaySettings& t, const std::vector<double>& x) {
+  const std::string key = "hello.scene.two_way.";
+  const auto bad = [&](const std::string& what) { throw ProtocolError(ErrorCode::bad_scene, key + what); };
+  if (x.size() < 2) bad("needs at least 2 positions in hello.scene.two_way_x");
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if (!(x[i] > x[i - 1])) bad("needs hello.scene.two_way_x strictly increasing (entry " + std::to_string(i) + ")");
+  }
+  if (!(std::isfinite(t.relax_width) && t.relax_width > 0.0 &&
+        2.0 * t.relax_width <= x.back() - x.front())) {
+    bad("relax_width = " + std::to_string(t.relax_width) + " m must be > 0 and at most half of "
+        "two_way_x's stretch (" + std::to_string(x.back() - x.front()) + " m)");
+  }
+  if (!std::isfinite(t.filter_width) || t.filter_width < 0.0) bad("filter_width must be finite and >= 0");
+  if (!std::isfinite(t.mask_begin) || !std::isfinite(t.mask_end) || t.mask_end < t.mask_begin) {
+    bad("mask must be [x_begin, x_end] with x_begin <= x_end");
+  }
+}
+
 }  // namespace
 
 void validate_scene(const Scene& s) {
@@ -469,6 +511,7 @@ void validate_scene(const Scene& s) {
   check_positions(s.gauge_x, "gauge_x");
   check_positions(s.two_way_x, "two_way_x");
   if (s.absorption) check_absorption(*s.absorption, s.gauge_x.size());
+  if (s.two_way) check_two_way(*s.two_way, s.two_way_x);
 }
 
 }  // namespace wavebroker::protocol

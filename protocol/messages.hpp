@@ -44,6 +44,15 @@ struct AbsorptionSettings {
   double gain_value = 0.0;            ///< [1/s] G for AbsorptionGain::given
 };
 
+/// hello.scene.two_way: two-way coupling (paper eqs. 17, 18): the broker blends the client's
+/// eta_SPH at two_way_x into its FNPF model's free surface over [two_way_x.front(), .back()].
+struct TwoWaySettings {
+  double relax_width = 0.0;  ///< [m] B of eq. (18) at each end of the blended stretch
+  double mask_begin = 0.0;   ///< [m] a stretch around the structure left out (none when equal)
+  double mask_end = 0.0;
+  double filter_width = 0.0;  ///< [m] moving average of eta_SPH along x; 0: none
+};
+
 /// What the SPH client tells the broker about its domain in the hello.
 struct Scene {
   double g = 9.81;              ///< [m/s^2] gravity
@@ -56,6 +65,7 @@ struct Scene {
   std::vector<double> gauge_x;  ///< [m] wave gauges; [0] = WG_in, [1] = WG_out by convention
   std::vector<double> two_way_x;  ///< [m] positions where the client sends η_SPH (two-way)
   std::optional<AbsorptionSettings> absorption;  ///< absent: no absorption (u as the source gives it)
+  std::optional<TwoWaySettings> two_way;  ///< absent: one-way (two_way_x, if any, only recorded)
 };
 
 struct Hello {

@@ -6,6 +6,7 @@ add_library(wb_server STATIC
   boundary_sampler.cpp
   recorder.cpp
   session_logic.cpp
+  two_way_coupling.cpp
   session.cpp
   broker.cpp
   control_client.cpp

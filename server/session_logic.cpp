@@ -1,6 +1,7 @@
 #include "server/session_logic.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
@@ -10,6 +11,8 @@
 #include "server/active_absorption.hpp"
 #include "server/boundary_sampler.hpp"
 #include "server/recorder.hpp"
+#include "server/two_way_coupling.hpp"
+#include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
 #include "wave_sources/validity.hpp"
 
@@ -144,6 +147,14 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
   } catch (const InputError& e) {
     return fail(ErrorCode::bad_source, e.what());
   }
+  if (hello_.scene.two_way) {
+    two_way_ = std::make_unique<TwoWayCoupling>(*hello_.scene.two_way, hello_.scene.two_way_x);
+    if (!attach_two_way(*source_)) {
+      return fail(ErrorCode::bad_scene,
+                  "hello.scene.two_way: two-way coupling blends the SPH surface into the bundled "
+                  "FNPF model, so it needs the \"fnpf\" source, not " + source_->describe().value("kind", std::string("?")));
+    }
+  }
   t_next_ = hello_.scene.t_start;
   source_->advance_to(t_next_);
   bool clamped = false;
@@ -165,6 +176,20 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
                           hello_.scene.outlet.z.size(), hello_.scene.gauge_x.size(),
                           hello_.scene.two_way_x.size(), w.source.dump());
   return {{protocol::frame(w)}, After::keep_open};
+}
+
+bool SessionLogic::attach_two_way(waves::WaveSource& source) {
+  auto* fnpf = dynamic_cast<waves::fnpf::FnpfSource*>(&source);
+  if (!fnpf) return false;
+  two_way_->attach(*fnpf);
+  const protocol::TwoWaySettings& t = *hello_.scene.two_way;
+  logger("session")->info("session {}: two-way coupling (eqs. 17-18): eta_SPH at {} positions "
+                          "blended over [{}, {}] m, relaxation width {} m, mask [{}, {}] m, "
+                          "filter width {} m",
+                          id_, hello_.scene.two_way_x.size(), hello_.scene.two_way_x.front(),
+                          hello_.scene.two_way_x.back(), t.relax_width, t.mask_begin, t.mask_end,
+                          t.filter_width);
+  return true;
 }
 
 void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_description) {
@@ -259,9 +284,14 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   } else {
     protocol::require_finite(req.eta_gauge, "step_request.eta_gauge");
   }
-  protocol::require_finite(req.eta_two_way, "step_request.eta_two_way");
+  if (two_way_) {
+    require_no_infinity(req.eta_two_way, "step_request.eta_two_way");  // NaN: no water there
+  } else {
+    protocol::require_finite(req.eta_two_way, "step_request.eta_two_way");
+  }
 
   const double t_end = req.t + req.dt;
+  if (two_way_) two_way_->sample(req.t, req.eta_two_way);
   advance_source(t_end);
   bool clamped = false;
   protocol::StepReply reply;
@@ -356,6 +386,12 @@ nlohmann::json SessionLogic::status() const {
     reply["absorption"]["corrected_steps"] = absorption_->corrected_steps();
     reply["absorption"]["skipped_non_finite"] = absorption_->skipped_non_finite();
   }
+  if (two_way_) {
+    reply["two_way"] = {{"blends", two_way_->stats().blends},
+                        {"skipped", two_way_->stats().skipped},
+                        {"largest_change", two_way_->stats().largest_change},
+                        {"mean_lag", two_way_->stats().mean_lag()}};
+  }
   return reply;
 }
 
@@ -373,6 +409,10 @@ nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
                                                 : config_.default_fade_time;
     const double fade_time = f.number_or("fade_time", period);
     if (!(fade_time >= 0.0)) f.fail("fade_time", "must not be negative");
+    if (two_way_ && !attach_two_way(*next)) {
+      logger("session")->warn("session {}: the new source is not the fnpf model: two-way coupling "
+                              "stops when the cross-fade ends", id_);
+    }
     next->advance_to(t_next_);
     const nlohmann::json advice = described_with_advice(*next, id_);
     // A swap during a fade fades from the current blend (the running CrossFade), so the served
@@ -457,6 +497,18 @@ void SessionLogic::finish(const std::string& why) {
                                " gauge readings skipped (not finite)";
       logger("session")->info("session {}: {}", id_, text);
       if (record_) record_->add_event(t_next_, text);
+    }
+    if (two_way_) {
+      const TwoWayCoupling::Stats& st = two_way_->stats();
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "two-way: %llu FNPF steps blended, %llu skipped (no usable SPH sample); "
+                    "largest change %.4g m; lag of the SPH sample mean %.4g s, largest %.4g s",
+                    static_cast<unsigned long long>(st.blends),
+                    static_cast<unsigned long long>(st.skipped), st.largest_change, st.mean_lag(),
+                    st.lag_max);
+      logger("session")->info("session {}: {}", id_, buf);
+      if (record_) record_->add_event(t_next_, buf);
     }
   } catch (const std::exception& e) {
     logger("record")->error("session {}: could not write its last checks: {}", id_, e.what());

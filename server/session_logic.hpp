@@ -27,6 +27,7 @@ class Recorder;
 class SessionRecord;
 class ActiveAbsorption;
 class AccuracyMonitor;
+class TwoWayCoupling;
 
 struct SessionConfig {
   std::string broker_name = "wavebroker";
@@ -96,6 +97,7 @@ class SessionLogic {
   void advance_source(double t);
   void start_absorption_and_checks(const nlohmann::json& source_description);
   void report_checks();
+  bool attach_two_way(waves::WaveSource& source);
 
   std::uint64_t id_;
   SessionConfig config_;
@@ -106,6 +108,8 @@ class SessionLogic {
   SessionRecord* record_ = nullptr;
   std::unique_ptr<ActiveAbsorption> absorption_;  ///< null: u is served as the source gives it
   std::unique_ptr<AccuracyMonitor> checks_;       ///< null: no gauges to check
+  std::unique_ptr<TwoWayCoupling> two_way_;       ///< null: one-way (the fnpf source's hook
+                                                  ///< points at it)
   std::vector<double> eta_target_now_;  ///< [m] the source at the gauges at t_next_ (eta_AWAS)
   std::uint64_t next_step_ = 0;
   double t_next_ = 0.0;  ///< [s] the t the next step request must carry

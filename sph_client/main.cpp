@@ -6,6 +6,7 @@
 //   sph_client [--host ... --steps ...]     without --case: the protocol stand-in (stand_in.hpp),
 //                                           which measures nothing physical.
 
+#include <filesystem>
 #include <csignal>
 
 #include <CLI/CLI.hpp>
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
       }
       sph::CaseSpec spec;
       try {
-        spec = sph::read_case(j, "case");
+        spec = sph::read_case(j, "case", std::filesystem::path(case_path).parent_path().string());
       } catch (const InputError& e) {
         throw InputError(case_path + ": " + e.what());
       }

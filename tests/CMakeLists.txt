@@ -13,19 +13,20 @@ wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp)
 wb_test(test_wave_sources wave_sources/test_dispersion.cpp wave_sources/test_linear_wave.cpp
   wave_sources/test_stokes.cpp wave_sources/test_stream_function.cpp
   wave_sources/test_irregular_wave.cpp wave_sources/test_replay.cpp
-  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp)
+  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp
+  wave_sources/test_piston_wavemaker.cpp)
 # Measured flume data is read where it lives (../shared/data), never copied into the project.
 target_compile_definitions(test_wave_sources PRIVATE
   WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data" WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 wb_test(test_sph sph/test_kernel_eos.cpp sph/test_cell_list.cpp sph/test_interaction.cpp
   sph/test_integrators.cpp sph/test_hydrostatic_tank.cpp sph/test_wall_correction.cpp
-  sph/test_open_boundary.cpp sph/test_rigid_body.cpp)
+  sph/test_open_boundary.cpp sph/test_rigid_body.cpp sph/test_damping_zone.cpp)
 wb_test(test_sph_case sph_case/test_geometry.cpp sph_case/test_case_file.cpp
   sph_case/test_outputs.cpp sph_case/test_case_run.cpp sph_case/test_floating_bodies.cpp)
 target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp
         server/test_active_absorption.cpp server/test_accuracy_monitor.cpp server/test_session_absorption.cpp
-        server/test_wave_arrival.cpp)
+        server/test_wave_arrival.cpp server/test_two_way_coupling.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 target_compile_definitions(test_e2e PRIVATE
   WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"

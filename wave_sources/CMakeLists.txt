@@ -16,6 +16,7 @@ add_library(wb_wave_sources STATIC
   sample_table.cpp
   cross_fade.cpp
   zero_crossing.cpp
+  piston_wavemaker.cpp
   source_factory.cpp
   fnpf/fd_stencil.cpp
   fnpf/bathymetry.cpp

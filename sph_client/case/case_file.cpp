@@ -1,6 +1,8 @@
 #include "sph_client/case/case_file.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <memory>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -8,6 +10,8 @@
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
 #include "protocol/codec.hpp"
+#include "wave_sources/piston_wavemaker.hpp"
+#include "wave_sources/time_series.hpp"
 
 namespace wavebroker::sph {
 
@@ -144,10 +148,55 @@ GaugeSpec read_gauge(const nlohmann::json& j, const std::string& where) {
 }
 
 // One entry of "bodies": its shape (box or polygon, read by read_shape) and its mass properties.
-BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& shape) {
+// A body's "motion": a piston paddle driven by a regular wave's signal or a measured file.
+std::shared_ptr<const waves::PistonSignal> read_motion(const JsonFields& body,
+                                                       const std::string& base_dir) {
+  const JsonFields f(body.object("motion"), body.path("motion"));
+  const std::string kind = f.string("kind");
+  if (kind == "piston") {
+    f.only({"kind", "H", "T", "depth", "order", "ramp_periods"});
+    waves::RegularPistonSpec p;
+    p.H = positive(f, "H");
+    p.T = positive(f, "T");
+    p.depth = positive(f, "depth");
+    const double order = f.number_or("order", 2.0);
+    if (order != 1.0 && order != 2.0) f.fail("order", "expected 1 or 2");
+    p.order = static_cast<int>(order);
+    p.ramp_periods = f.number_or("ramp_periods", 2.0);
+    if (!(p.ramp_periods >= 0.0) || !std::isfinite(p.ramp_periods)) {
+      f.fail("ramp_periods", "expected a number >= 0");
+    }
+    return std::make_shared<const waves::PistonSignal>(waves::PistonSignal::regular(p));
+  }
+  if (kind == "piston_file") {
+    f.only({"kind", "file", "time_column", "x_column", "scale", "time_offset"});
+    std::filesystem::path file = f.string("file");
+    if (file.is_relative() && !base_dir.empty()) file = std::filesystem::path(base_dir) / file;
+    waves::SeriesColumns cols;
+    const auto column = [&](const char* key, std::size_t fallback) -> waves::ColumnRef {
+      if (!f.has(key)) return fallback;
+      const auto& v = f.any(key);
+      if (v.is_string()) return v.get<std::string>();
+      return static_cast<std::size_t>(f.unsigned_integer(key));
+    };
+    cols.time = column("time_column", 0);
+    cols.value = column("x_column", 1);
+    cols.scale = f.number_or("scale", 1.0);
+    cols.time_offset = f.number_or("time_offset", 0.0);
+    if (!std::isfinite(cols.scale) || cols.scale == 0.0) f.fail("scale", "expected a non-zero number");
+    if (!std::isfinite(cols.time_offset)) f.fail("time_offset", "expected a finite number [s]");
+    waves::require_regular_file(file.string());
+    return std::make_shared<const waves::PistonSignal>(
+        waves::PistonSignal::from_series(waves::read_text_series(file.string(), cols)));
+  }
+  f.fail("kind", "unknown motion \"" + kind + "\" (expected piston or piston_file)");
+}
+
+BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& shape,
+                   const std::string& base_dir) {
   const JsonFields f(j, where);
   f.only({"name", "shape", "lower", "upper", "points", "mass", "density", "relative_density",
-          "centre_of_mass", "inertia", "fixed", "velocity", "omega"});
+          "centre_of_mass", "inertia", "fixed", "velocity", "omega", "motion"});
   nlohmann::json shape_keys = nlohmann::json::object();
   for (const char* k : {"shape", "lower", "upper", "points"}) {
     if (j.contains(k)) shape_keys[k] = j[k];
@@ -163,6 +212,14 @@ BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& sh
     f.fail("name", "expected a non-empty name without commas, quotes, slashes or line breaks");
   }
   const int given = int(f.has("mass")) + int(f.has("density")) + int(f.has("relative_density"));
+  if (f.has("motion")) {
+    for (const char* k : {"mass", "density", "relative_density", "centre_of_mass", "inertia", "fixed",
+                          "velocity", "omega"}) {
+      if (f.has(k)) f.fail(k, "a body with a prescribed motion takes no mass properties or initial velocity");
+    }
+    b.motion = read_motion(f, base_dir);
+    return b;
+  }
   if (given != 1) f.fail("mass", "give exactly one of mass [kg/m], density [kg/m^3], relative_density");
   if (f.has("mass")) {
     b.mass_from = BodyCase::MassFrom::mass;
@@ -206,10 +263,10 @@ BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& sh
 
 }  // namespace
 
-CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
+CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std::string& base_dir) {
   const JsonFields f(j, where);
   f.only({"name", "dimension", "dp", "smoothing", "physics", "time", "geometry", "domain",
-          "gauges", "output", "stop_on_lost", "description", "coupling", "bodies"});
+          "gauges", "output", "stop_on_lost", "description", "coupling", "bodies", "damping"});
   CaseSpec c;
   c.name = f.string_or("name", "case");
   if (f.has("dimension") && f.number("dimension") != 2.0) {
@@ -365,11 +422,29 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
     for (std::size_t k = 0; k < arr.size(); ++k) {
       const std::string where = f.path("bodies") + "[" + std::to_string(k) + "]";
       Shape2 shape;
-      c.bodies.push_back(read_body(arr[k], where, shape));
+      c.bodies.push_back(read_body(arr[k], where, shape, base_dir));
       c.geometry.bodies.push_back(shape);
       if (!names.insert(c.bodies.back().name).second) {
         throw InputError(where + ".name: \"" + c.bodies.back().name + "\" is used twice");
       }
+    }
+  }
+
+  if (f.has("damping")) {
+    const auto& arr = f.any("damping");
+    if (!arr.is_array() || arr.size() > kMaxShapes) f.fail("damping", "expected an array of zones");
+    for (std::size_t k = 0; k < arr.size(); ++k) {
+      const JsonFields z(arr[k], f.path("damping") + "[" + std::to_string(k) + "]");
+      z.only({"x_begin", "x_end", "beta"});
+      DampingZone d;
+      d.x_begin = z.number("x_begin");
+      d.x_end = z.number("x_end");
+      d.beta = z.number_or("beta", 10.0);
+      if (!std::isfinite(d.x_begin) || !std::isfinite(d.x_end) || d.x_begin == d.x_end) {
+        z.fail("x_end", "expected finite x_begin != x_end [m]");
+      }
+      if (!(d.beta > 0.0) || !std::isfinite(d.beta)) z.fail("beta", "expected a positive number [1/s]");
+      c.solver.damping.push_back(d);
     }
   }
 
@@ -394,7 +469,7 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
   if (f.has("coupling")) {
     const JsonFields k(f.object("coupling"), f.path("coupling"));
     k.only({"depth", "z_bed", "inlet_x", "outlet_x", "layers", "gauge_offset_dp", "dt", "gauges_x",
-            "source", "absorption"});
+            "source", "absorption", "two_way"});
     auto& cp = c.coupling;
     cp.enabled = true;
     cp.depth = positive(k, "depth");
@@ -431,6 +506,34 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
       }
       cp.absorption = s;
     }
+    if (k.has("two_way")) {
+      const JsonFields t(k.object("two_way"), k.path("two_way"));
+      t.only({"spacing", "x_begin", "x_end", "relax_width", "mask", "filter_width"});
+      TwoWayCase w;
+      w.spacing = positive_or(t, "spacing", 0.0);
+      w.x_begin = t.number_or("x_begin", cp.inlet_x);
+      w.x_end = t.number_or("x_end", cp.outlet_x);
+      if (!(w.x_begin >= cp.inlet_x && w.x_end <= cp.outlet_x && w.x_end > w.x_begin)) {
+        t.fail("x_end", "expected inlet_x <= x_begin < x_end <= outlet_x");
+      }
+      w.settings.relax_width = positive(t, "relax_width");
+      if (2.0 * w.settings.relax_width > w.x_end - w.x_begin) {
+        t.fail("relax_width", "expected at most half of x_end - x_begin");
+      }
+      w.settings.filter_width = t.number_or("filter_width", 0.0);
+      if (!(w.settings.filter_width >= 0.0) || !std::isfinite(w.settings.filter_width)) {
+        t.fail("filter_width", "expected a number >= 0 [m]");
+      }
+      if (t.has("mask")) {
+        const std::vector<double> m = t.numbers("mask", 2);
+        if (m.size() != 2 || !(m[1] > m[0]) || !std::isfinite(m[0] + m[1])) {
+          t.fail("mask", "expected [x_begin, x_end] with x_begin < x_end [m]");
+        }
+        w.settings.mask_begin = m[0];
+        w.settings.mask_end = m[1];
+      }
+      cp.two_way = w;
+    }
   }
 
   if (f.has("output")) {
@@ -444,7 +547,9 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where) {
   return c;
 }
 
-CaseSpec load_case(const std::string& path) { return read_case(load_case_json(path), "case"); }
+CaseSpec load_case(const std::string& path) {
+  return read_case(load_case_json(path), "case", std::filesystem::path(path).parent_path().string());
+}
 
 nlohmann::json load_case_json(const std::string& path) {
   std::ifstream in(path);

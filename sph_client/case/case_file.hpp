@@ -54,8 +54,11 @@ struct CaseSpec {
   bool wall_correction_bodies_only = false;
 };
 
-/// Reads and checks a case; `where` prefixes error paths (e.g. "case"). Throws InputError.
-CaseSpec read_case(const nlohmann::json& j, const std::string& where = "case");
+/// Reads and checks a case; `where` prefixes error paths (e.g. "case"); relative data files (a
+/// paddle signal) are looked for under `base_dir` (the case file's folder; "" = the working
+/// directory). Throws InputError.
+CaseSpec read_case(const nlohmann::json& j, const std::string& where = "case",
+                   const std::string& base_dir = "");
 
 /// Parses the file (JSON syntax errors give the position); read_case reads the result. Command-
 /// line overrides (sph_client --case-dp, --t-end) are applied to this JSON, so they are checked alike.

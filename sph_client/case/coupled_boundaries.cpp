@@ -70,6 +70,18 @@ CoupledBoundaries::CoupledBoundaries(const CouplingSpec& spec, const SolverConfi
   scene_.gauge_x = ob_.gauge_positions(spec.gauge_offset_dp);
   for (double x : spec.gauges_x) scene_.gauge_x.push_back(x);
   scene_.absorption = spec.absorption;
+  if (spec.two_way) {
+    const TwoWayCase& w = *spec.two_way;
+    const double step = w.spacing > 0.0 ? w.spacing : 4.0 * dp;
+    const auto n = static_cast<long>(std::floor((w.x_end - w.x_begin) / step + 1e-9));
+    for (long i = 0; i <= n; ++i) {
+      const double x = w.x_begin + static_cast<double>(i) * step;
+      const bool masked = w.settings.mask_end > w.settings.mask_begin && x >= w.settings.mask_begin &&
+                          x <= w.settings.mask_end;
+      if (!masked) scene_.two_way_x.push_back(x);
+    }
+    scene_.two_way = w.settings;
+  }
   names_ = {"WG_in", "WG_out"};
   for (std::size_t k = 0; k < spec.gauges_x.size(); ++k) names_.push_back(std::string("G").append(std::to_string(k + 1)));
 }
@@ -85,10 +97,12 @@ void CoupledBoundaries::connect(const std::string& case_name) {
   target_ = w.initial.eta_target;
   eta_sent_.assign(scene_.gauge_x.size(), kNaN);
   logger("client")->info("coupled: session {} with {}, source {}; inlet x = {}, outlet x = {}, "
-                         "{} levels, gauges at {}, dt_c = {} s, absorption {}",
+                         "{} levels, gauges at {}, dt_c = {} s, absorption {}, two-way {}",
                          w.session_id, w.broker, w.source.dump(), spec_.inlet_x, spec_.outlet_x,
                          scene_.inlet.z.size(), nlohmann::json(scene_.gauge_x).dump(), spec_.dt,
-                         spec_.absorption ? "on" : "off");
+                         spec_.absorption ? "on" : "off",
+                         scene_.two_way ? std::to_string(scene_.two_way_x.size()) + " samples"
+                                        : std::string("off"));
   for (const char* key : {"T", "Tp"}) {
     if (w.source.contains(key) && w.source[key].is_number() && w.source[key].get<double>() > 0.0) {
       balance_.every = w.source[key].get<double>();
@@ -122,8 +136,11 @@ std::size_t CoupledBoundaries::advance(Solver<2>& solver, const std::atomic<bool
   t_sent_ = solver.time();
   const double z_low = spec_.z_bed, z_high = params_.domain_upper[1];
   eta_sent_ = measure_eta<2>(solver.particles(), scene_.gauge_x, params_, z_low, z_high);
+  if (!scene_.two_way_x.empty()) {
+    eta_two_way_ = measure_eta<2>(solver.particles(), scene_.two_way_x, params_, z_low, z_high);
+  }
   target_ = last_.eta_target;  // the source's eta at t0, what eta_sent_ is compared with
-  const protocol::StepReply& r = client_->step(eta_sent_);
+  const protocol::StepReply& r = client_->step(eta_sent_, eta_two_way_);
   if (r.flags & protocol::step_flag_absorption) ++absorbed_;
   const double t1 = r.values.t;
   ob_.values(0).set_levels(t0, inlet_values(last_), t1, inlet_values(r.values));

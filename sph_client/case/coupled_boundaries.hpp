@@ -7,7 +7,9 @@
 //              -> welcome: boundary values at t_start
 //   advance, one coupling step t -> t + dt_c:
 //     eta_WG = measure_eta(P, gauge_x)                 the SPH surface at every gauge, at t
-//     reply  = step(eta_WG)                            u_in(z), eta_in, u_out(z) at t + dt_c,
+//     eta_SPH = measure_eta(P, two_way_x)              two-way only: the surface along the
+//                                                      domain (outside the mask), at t
+//     reply  = step(eta_WG, eta_SPH)                   u_in(z), eta_in, u_out(z) at t + dt_c,
 //                                                      corrected by the broker (eqs. 15, 16)
 //     zones' values: linear in time from t to t + dt_c (ZoneValuesSource::set_levels)
 //     SPH sub-steps until t + dt_c, the last one cut to end there (Solver::step(dt_limit)),
@@ -34,6 +36,13 @@
 
 namespace wavebroker::sph {
 
+/// "coupling.two_way": where the client samples eta_SPH for the broker's FNPF model.
+struct TwoWayCase {
+  double spacing = 0.0;  ///< [m] between samples; 0: 4 dp
+  double x_begin = 0.0, x_end = 0.0;  ///< [m] the sampled stretch (default: inlet to outlet)
+  protocol::TwoWaySettings settings;  ///< relaxation width, mask (not sampled), filter
+};
+
 struct CouplingSpec {
   bool enabled = false;
   double depth = 0.0;          ///< still-water depth d [m]
@@ -46,6 +55,7 @@ struct CouplingSpec {
   std::vector<double> gauges_x;  ///< more gauges sent to the broker (checked there too) [m]
   nlohmann::json source;       ///< wave-source spec; null: the broker's default
   std::optional<protocol::AbsorptionSettings> absorption;  ///< absent: no active absorption
+  std::optional<TwoWayCase> two_way;  ///< absent: one-way coupling
   client::ClientOptions client;  ///< broker address (set from the command line)
 };
 
@@ -91,6 +101,7 @@ class CoupledBoundaries {
   std::unique_ptr<client::CouplingClient> client_;
   protocol::BoundaryValues last_;        // values at the current coupling time
   std::vector<double> eta_sent_, target_;  // last request's gauges and their targets
+  std::vector<double> eta_two_way_;        // last request's eta_SPH at scene_.two_way_x
   double t_sent_ = kNaN;                   // SPH time they were measured at [s]
   std::uint64_t session_ = 0, absorbed_ = 0;
   std::vector<std::string> names_;

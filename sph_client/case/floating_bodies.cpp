@@ -45,6 +45,23 @@ RigidBodies<2> make_bodies(const std::vector<BodyCase>& bodies, const std::vecto
     }
     BodySpec<2> s;
     s.name = c.name;
+    if (c.motion) {
+      std::vector<Vec<2>> x;
+      for (std::size_t i : members) x.push_back(geo.particles.pos[i]);
+      Vec<2> centre = Vec<2>::Zero();
+      for (const auto& p : x) centre += p;
+      s.centre = centre / static_cast<double>(x.size());
+      s.driven = [m = c.motion](double t, Vec<2>& d, Vec<2>& v) {
+        d = Vec<2>(m->displacement(t), 0.0);
+        v = Vec<2>(m->velocity(t), 0.0);
+      };
+      try {
+        out.add(s, geo.particles, members);
+      } catch (const InputError& e) {
+        throw InputError(c.where + ": " + e.what());
+      }
+      continue;
+    }
     switch (c.mass_from) {
       case BodyCase::MassFrom::mass: s.mass = c.mass_value; break;
       case BodyCase::MassFrom::density: s.mass = c.mass_value * area; break;

@@ -10,13 +10,20 @@
 // carrying equal masses (sph::mass_properties_from_cells: M (a^2 + b^2) / 12 for an a x b box on
 // the lattice). "fixed": DOFs held ("x", "z", "theta"); "velocity", "omega": initial motion
 // ("omega" about +y, as body.csv's pitch: see body_row).
+//
+// Prescribed motion ("motion", a piston wavemaker paddle: wave_sources/piston_wavemaker.hpp):
+// {"kind": "piston", H, T, depth, order 1|2, ramp_periods} or {"kind": "piston_file", file,
+// time_column, x_column, scale, time_offset}; the body then translates along x by X(t) and takes
+// no mass properties; body.csv's fx is the force on the paddle.
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "sph_client/case/geometry.hpp"
 #include "sph_client/sph/rigid_body.hpp"
+#include "wave_sources/piston_wavemaker.hpp"
 
 namespace wavebroker::sph {
 
@@ -32,6 +39,8 @@ struct BodyCase {
   std::array<bool, 3> fixed{};      ///< x, z, theta
   Vec<2> velocity = Vec<2>::Zero(); ///< [m/s]
   double omega = 0.0;               ///< [rad/s], about +y (see body_row)
+  /// Prescribed motion (a piston paddle): x(t) = x0 + X(t); null: the body floats.
+  std::shared_ptr<const waves::PistonSignal> motion;
   std::string where;                ///< "case.bodies[0]", for errors
 };
 

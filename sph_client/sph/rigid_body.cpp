@@ -86,10 +86,11 @@ template <int D>
 std::size_t RigidBodies<D>::add(const BodySpec<D>& spec, Particles<D>& P,
                                 const std::vector<std::size_t>& members) {
   const std::string where = "body " + spec.name;
-  require(spec.mass > 0.0 && std::isfinite(spec.mass), where + ".mass",
+  const bool driven = static_cast<bool>(spec.driven);
+  require(driven || (spec.mass > 0.0 && std::isfinite(spec.mass)), where + ".mass",
           "expected a positive number [kg]");
-  require(spec.inertia.allFinite() && spec.inertia.isApprox(spec.inertia.transpose()) &&
-              Eigen::LLT<AngMat<D>>(spec.inertia).info() == Eigen::Success,
+  require(driven || (spec.inertia.allFinite() && spec.inertia.isApprox(spec.inertia.transpose()) &&
+                     Eigen::LLT<AngMat<D>>(spec.inertia).info() == Eigen::Success),
           where + ".inertia", "expected a symmetric positive definite inertia [kg m^2]");
   require(spec.centre.allFinite() && spec.velocity.allFinite() && spec.omega.allFinite(), where,
           "centre, velocity and omega must be finite");
@@ -115,6 +116,14 @@ std::size_t RigidBodies<D>::add(const BodySpec<D>& spec, Particles<D>& P,
   s.centre = spec.centre;
   s.velocity = spec.velocity;
   s.omega = spec.omega;
+  if (driven) {
+    Vec<D> d, v;
+    spec.driven(time_, d, v);
+    require(d.allFinite() && v.allFinite(), where, "its prescribed motion is not finite at the start");
+    s.centre = spec.centre + d;
+    s.velocity = v;
+    s.omega.setZero();
+  }
   states_.push_back(s);
   saved_.push_back(s);
   velocity_prev_.push_back(s.velocity);
@@ -169,7 +178,16 @@ void RigidBodies<D>::update(Particles<D>& P, const Rates<D>& r, MotionStage stag
   if (empty()) return;
   sum_forces(P, r);
   const double half = 0.5 * dt;
+  const double t_stage = time_ + (stage == MotionStage::symplectic_predictor ? half : dt);
   for (std::size_t b = 0; b < size(); ++b) {
+    if (specs_[b].driven) {
+      BodyState<D>& s = states_[b];
+      Vec<D> d, v;
+      specs_[b].driven(t_stage, d, v);
+      s.centre = specs_[b].centre + d;
+      s.velocity = v;
+      continue;
+    }
     const Vec<D> A = acceleration(b);
     const AngVec<D> alpha = angular_acceleration(b);
     BodyState<D>& s = states_[b];
@@ -211,6 +229,7 @@ void RigidBodies<D>::update(Particles<D>& P, const Rates<D>& r, MotionStage stag
       }
     }
   }
+  if (stage != MotionStage::symplectic_predictor) time_ += dt;
   place(P);
 }
 

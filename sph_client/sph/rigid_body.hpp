@@ -45,12 +45,18 @@
 // world axes): its acceleration is zero, so it keeps its initial velocity (zero by default). A
 // body with every DOF fixed is a fixed structure whose force is still measured.
 //
+// Driven bodies (BodySpec::driven: a wavemaker paddle, sph_client/case/wavemaker.hpp): the motion
+// is prescribed, a translation X(t) = X0 + s(t), V = s'(t), no rotation, evaluated at the stage's
+// own time (predictor t^n + dt/2, corrector and Verlet t^n + dt; the bodies count their time from
+// 0 with the solver's steps). The fluid's force on them is still summed (the paddle force).
+//
 // No added mass: the coupling is partitioned and explicit, as in DualSPHysics, so very light
 // bodies (M much below the added mass) are its known weak point.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -84,6 +90,9 @@ struct BodySpec {
   Vec<D> velocity = Vec<D>::Zero();    ///< initial V [m/s]
   AngVec<D> omega = AngVec<D>::Zero(); ///< initial Omega [rad/s]
   std::array<bool, kBodyDofs<D>> fixed{};  ///< fixed DOFs (see the header)
+  /// Prescribed translation (see the header): driven(t, s, ds_dt) gives s(t) [m] and s'(t) [m/s].
+  /// Set: mass, inertia, fixed and the initial velocities are not used.
+  std::function<void(double t, Vec<D>& s, Vec<D>& ds_dt)> driven;
 };
 
 /// The motion of one body.
@@ -158,6 +167,7 @@ class RigidBodies {
   std::vector<std::size_t> counts_;
   std::vector<Member> members_;  // indexed by Particles::tag
   Vec<D> gravity_ = Vec<D>::Zero();
+  double time_ = 0.0;  // t^n of the step in progress [s] (driven bodies)
 };
 
 extern template class RigidBodies<2>;

@@ -152,6 +152,7 @@ void Solver<D>::edit_particles(const ParticleEdit& edit) {
 
 template <int D>
 void Solver<D>::after_step() {
+  for (const DampingZone& z : config_.damping) z.apply(P_, last_dt_);
   if (config_.clamp_wall_density) {
     const double rho0 = config_.interaction.eos.rho0;
     for (std::size_t i = 0; i < P_.size(); ++i) {

@@ -15,6 +15,7 @@
 //     integrator step                        SymplecticIntegrator (default) or VerletIntegrator;
 //                                            rigid bodies (rigid_body.hpp) moved after each of
 //                                            its updates, from the fluid's force on them
+//     damping zones                          optional, fluid velocity reduced (damping_zone.hpp)
 //     wall densities floored at rho0         optional, DualSPHysics' ComputeVelrhoBound
 //     health check                           counts fluid particles out of the domain box or
 //                                            with a non-finite / out-of-range density
@@ -53,6 +54,7 @@
 #include <vector>
 
 #include "sph_client/sph/cell_list.hpp"
+#include "sph_client/sph/damping_zone.hpp"
 #include "sph_client/sph/integrators.hpp"
 #include "sph_client/sph/interaction.hpp"
 #include "sph_client/sph/particles.hpp"
@@ -83,6 +85,8 @@ struct SolverConfig {
   /// floors it at 0.05 h/c0; 0.002 h/c0 is 100x below the usual step. 0 = never abort.
   double collapse_fraction = 0.002;
   std::size_t collapse_steps = 200;
+  /// Passive damping zones (damping_zone.hpp), applied to the fluid after every step.
+  std::vector<DampingZone> damping;
 };
 
 /// Fluid particles in trouble after the last step (they are kept, not removed).

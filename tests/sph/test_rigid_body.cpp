@@ -192,6 +192,56 @@ TEST(RigidBody, SpringsAreSecondOrderInTimeAndFixedDofsStayPut) {
   }
 }
 
+TEST(RigidBody, DrivenBodyIsAtItsPrescribedPlaceAtEveryStageOfBothSchemes) {
+  // A paddle-like prescribed translation s(t) = (A sin(w t), 0): the body ignores the force on it
+  // (still summed), its particles sit at X0 + s(t) with velocity s'(t) at the time of each stage:
+  // the Symplectic corrector's rates (t^n + dt/2) see it at s(t^n + dt/2).
+  const double A = 0.04, w = 2.0 * 3.14159265358979323846 / 1.2, dt = 1e-3;
+  for (bool verlet : {false, true}) {
+    Particles<2> P;
+    const auto idx = add_block(P, Vec<2>(-0.15, -0.1), 3, 2, 0.1);
+    BodySpec<2> spec;
+    spec.centre = Vec<2>(0.0, 0.0);
+    spec.driven = [&](double t, Vec<2>& d, Vec<2>& v) {
+      d = Vec<2>(A * std::sin(w * t), 0.0);
+      v = Vec<2>(A * w * std::cos(w * t), 0.0);
+    };
+    RigidBodies<2> bodies;
+    bodies.add(spec, P, idx);
+    bodies.set_gravity(Vec<2>(0.0, -9.81));
+    long evaluations = 0;
+    double worst_stage = 0.0;
+    RatesFunction<2> rates = [&](const Particles<2>& s, Rates<2>& r) {
+      // Symplectic: evaluation 2n at t^n, 2n+1 at t^n + dt/2; Verlet: evaluation n at t^n.
+      const double t = verlet ? evaluations * dt : (evaluations / 2) * dt + (evaluations % 2) * 0.5 * dt;
+      worst_stage = std::max(worst_stage, std::abs(s.pos[idx[0]][0] - (-0.1 + A * std::sin(w * t))));
+      ++evaluations;
+      for (std::size_t i = 0; i < s.size(); ++i) r.acc[i] = Vec<2>(5.0, 0.0);
+    };
+    MotionHook<2> hook = [&](Particles<2>& s, const Rates<2>& r, MotionStage st, double h) {
+      bodies.update(s, r, st, h);
+    };
+    const long steps = 500;
+    if (verlet) {
+      VerletIntegrator<2> integ(rates, 40);
+      integ.set_motion_hook(hook);
+      for (long n = 0; n < steps; ++n) integ.step(P, dt);
+    } else {
+      SymplecticIntegrator<2> integ(rates);
+      integ.set_motion_hook(hook);
+      for (long n = 0; n < steps; ++n) integ.step(P, dt);
+    }
+    const double t = steps * dt;
+    EXPECT_LT(worst_stage, 1e-12) << verlet;
+    const BodyState<2>& st = bodies.state(0);
+    EXPECT_NEAR(st.centre[0], A * std::sin(w * t), 1e-12) << verlet;
+    EXPECT_NEAR(st.centre[1], 0.0, 1e-15) << verlet;
+    EXPECT_NEAR(st.velocity[0], A * w * std::cos(w * t), 1e-12) << verlet;
+    EXPECT_NEAR(P.vel[idx[3]][0], A * w * std::cos(w * t), 1e-12) << verlet;
+    EXPECT_NEAR(st.force[0], 6 * 10.0 * 5.0, 1e-9) << verlet;  // 6 particles of 10 kg/m
+  }
+}
+
 TEST(RigidBody, ThreeDimensionalSpinAboutAPrincipalAxisIsExact) {
   // No force, no gravity: a cuboid spinning at 2 rad/s about z stays spinning, R(t) = Rz(2 t).
   Particles<3> P;

@@ -83,6 +83,10 @@ void FnpfSource::advance_to(double t) {
                      " s of simulated time allows; raise it, or start with the fnpf source from t = 0");
   }
   while (ring_[newest_].t < t + 1.5 * dt) {
+    if (before_step_) {
+      before_step_(model_);
+      refresh_newest();
+    }
     model_.step();
     record();
   }

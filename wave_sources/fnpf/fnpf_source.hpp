@@ -6,6 +6,7 @@
 // newest time levels. The model only steps forward: a time before the stored levels is an error.
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,10 @@ class FnpfSource final : public WaveSource {
   FnpfModel& model() { return model_; }
   /// Re-reads the newest stored level from the model's current state (same time).
   void refresh_newest();
+  /// Called with the model before each of its steps in advance_to (the two-way coupling's
+  /// blend, server/two_way_coupling.hpp); the newest stored level is re-read after it. Empty:
+  /// none.
+  void set_before_step(std::function<void(FnpfModel&)> hook) { before_step_ = std::move(hook); }
   const FnpfModel& model() const { return model_; }
 
  private:
@@ -78,6 +83,7 @@ class FnpfSource final : public WaveSource {
   double depth_;
   nlohmann::json description_;
   std::unique_ptr<FnpfRecord> record_;
+  std::function<void(FnpfModel&)> before_step_;
   int record_every_ = 1;
   std::array<Level, 4> ring_;
   int count_ = 0, newest_ = -1;

@@ -1,0 +1,120 @@
+// Two-way coupling (server/two_way_coupling.hpp, paper eqs. 17-18) on the bundled FNPF model:
+// the blend's shape (relaxation ends, mask, untouched outside), the moving-average filter, NaN
+// samples, and a session that refuses two-way without the fnpf source and blends with it.
+
+#include <cmath>
+#include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "server/two_way_coupling.hpp"
+#include "support/frames.hpp"
+#include "wave_sources/fnpf/fnpf_source.hpp"
+#include "wave_sources/source_factory.hpp"
+
+namespace wavebroker::server {
+namespace {
+
+using namespace testing_support;
+using ::testing::HasSubstr;
+
+// Still water, no generation: the model's surface is 0 until something is blended in.
+nlohmann::json still_fnpf() {
+  return {{"kind", "fnpf"}, {"x0", -4.0}, {"length", 12.0}, {"dx", 0.05}, {"levels", 9}, {"dt", 0.012}};
+}
+
+std::vector<double> positions(double from, double to, double step) {
+  std::vector<double> x;
+  for (int i = 0; from + i * step <= to + 1e-9; ++i) x.push_back(from + i * step);
+  return x;
+}
+
+TEST(TwoWayCoupling, BlendFollowsEquations17And18AndLeavesTheMaskAlone) {
+  auto src = waves::make_source(still_fnpf(), 0.4, 9.81);
+  auto& fnpf = dynamic_cast<waves::fnpf::FnpfSource&>(*src);
+  src->advance_to(0.0);
+  const std::vector<double> x = positions(0.0, 2.4, 0.05);
+  TwoWayCoupling tw({0.5, 1.0, 1.4, 0.0}, x);
+  tw.sample(0.0, std::vector<double>(x.size(), 0.01));
+  tw.blend(fnpf.model());
+  const auto& grid = fnpf.model().grid();
+  const auto eta = fnpf.model().eta();
+  for (int i = 0; i < grid.nx(); ++i) {
+    const double xi = grid.x[i];
+    double expected = 0.0;
+    if (xi >= 0.0 && xi <= 2.4 && !(xi >= 1.0 && xi <= 1.4)) {
+      const double edge = std::min(xi, 2.4 - xi);
+      expected = 0.01 * (edge >= 0.5 ? 1.0 : std::pow(edge / 0.5, 3.5));  // eq. (18)
+    }
+    EXPECT_NEAR(eta[i], expected, 1e-15) << "x = " << xi;
+  }
+  EXPECT_EQ(tw.stats().blends, 1u);
+  EXPECT_NEAR(tw.stats().largest_change, 0.01, 1e-15);
+}
+
+TEST(TwoWayCoupling, MovingAverageTakesOutSampleNoiseAndNaNsAreDropped) {
+  auto src = waves::make_source(still_fnpf(), 0.4, 9.81);
+  auto& fnpf = dynamic_cast<waves::fnpf::FnpfSource&>(*src);
+  src->advance_to(0.0);
+  const std::vector<double> x = positions(0.0, 2.4, 0.05);
+  std::vector<double> eta(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) eta[i] = 0.01 + (i % 2 ? 0.003 : -0.003);
+  eta[20] = std::numeric_limits<double>::quiet_NaN();  // no water found at x = 1.0 m
+  TwoWayCoupling tw({0.5, 0.0, 0.0, 0.101}, x);  // window: the sample and one on each side
+  tw.sample(0.0, eta);
+  tw.blend(fnpf.model());
+  const auto& grid = fnpf.model().grid();
+  double worst = 0.0;
+  for (int i = 0; i < grid.nx(); ++i) {
+    if (grid.x[i] >= 0.6 && grid.x[i] <= 1.8) worst = std::max(worst, std::abs(fnpf.model().eta()[i] - 0.01));
+  }
+  // Three alternating samples average to 0.01 +- 0.003/3; next to the NaN, two samples
+  // (0.01 +- 0.003 and the other sign) average to 0.01 exactly.
+  EXPECT_LE(worst, 0.001 + 1e-12);
+  EXPECT_GT(worst, 0.0009);  // the unfiltered noise (0.003) is not what came through
+
+  TwoWayCoupling none({0.5, 0.0, 0.0, 0.0}, x);
+  none.sample(0.0, std::vector<double>(x.size(), std::numeric_limits<double>::quiet_NaN()));
+  none.blend(fnpf.model());
+  EXPECT_EQ(none.stats().blends, 0u);
+  EXPECT_EQ(none.stats().skipped, 1u);
+}
+
+TEST(TwoWayCoupling, SessionRefusesItWithoutTheFnpfSourceAndBlendsWithIt) {
+  protocol::Scene scene = flume();  // SPH 0 .. 2.4 m
+  scene.two_way_x = positions(0.0, 2.4, 0.05);
+  scene.two_way = protocol::TwoWaySettings{0.5, 1.0, 1.4, 0.0};
+  scene.gauge_x = {0.08, 2.32, 0.6};
+  {
+    SessionLogic airy_session{1, SessionConfig{}};
+    const Reply r = only_frame(feed(airy_session, hello(scene, airy())));
+    ASSERT_EQ(r.type, protocol::MessageType::error);
+    EXPECT_THAT(protocol::decode_error(r.payload).message, HasSubstr("needs the \"fnpf\" source"));
+  }
+  SessionLogic logic{2, SessionConfig{}};
+  ASSERT_EQ(only_frame(feed(logic, hello(scene, still_fnpf()))).type, protocol::MessageType::welcome);
+  // The SPH side reports a surface 1 cm up along its domain (NaN at one position): the FNPF
+  // surface the broker serves at x = 0.6 m follows it, where a one-way session keeps still water.
+  std::vector<double> eta(scene.two_way_x.size(), 0.01);
+  eta[3] = std::numeric_limits<double>::quiet_NaN();
+  protocol::StepReply last{};
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    const protocol::StepRequest req{k, k * scene.dt_coupling, scene.dt_coupling,
+                                    std::vector<double>(scene.gauge_x.size(), 0.0), eta};
+    const Reply r = only_frame(feed(logic, req));
+    ASSERT_EQ(r.type, protocol::MessageType::step_reply) << k;
+    last = protocol::decode_step_reply(r.payload);
+  }
+  EXPECT_NEAR(last.values.eta_target[2], 0.01, 0.001);
+  const auto st = protocol::decode_control_reply(
+      only_frame(feed(logic, protocol::Control{{{"command", "status"}}})).payload).body;
+  EXPECT_GE(st["two_way"]["blends"].get<int>(), 15);
+  // Only the two steps the hello's advance_to(0) takes (the source keeps 1.5 of its steps
+  // ahead) come before the first sample.
+  EXPECT_EQ(st["two_way"]["skipped"].get<int>(), 2);
+  EXPECT_LT(st["two_way"]["mean_lag"].get<double>(), 0.05);
+}
+
+}  // namespace
+}  // namespace wavebroker::server
