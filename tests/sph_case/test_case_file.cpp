@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -161,6 +162,69 @@ TEST(CaseFile, TheShippedDamBreakCaseReads) {
   EXPECT_NEAR(c.solver.interaction.eos.c0, 88.59, 0.01);
   ASSERT_FALSE(c.gauges.empty());
   EXPECT_EQ(c.gauges[0].kind, GaugeSpec::Kind::front);
+}
+
+}  // namespace
+}  // namespace wavebroker::sph
+
+namespace wavebroker::sph {
+namespace {
+
+TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
+  // The shipped full flume: a piston paddle (Biesel stroke of the paper's wave) and a damping
+  // zone.
+  const CaseSpec full = load_case(WAVEBROKER_ROOT_DIR "/examples/full_flume_2d/case.json");
+  ASSERT_EQ(full.bodies.size(), 1u);
+  ASSERT_TRUE(full.bodies[0].motion);
+  EXPECT_NEAR(full.bodies[0].motion->stroke(), 0.0806616, 2e-6);
+  ASSERT_EQ(full.solver.damping.size(), 1u);
+  EXPECT_EQ(full.solver.damping[0].x_begin, 5.0);
+  EXPECT_EQ(full.solver.damping[0].beta, 10.0);
+
+  nlohmann::json j = minimal();
+  j["bodies"] = nlohmann::json::parse(R"([{"shape": "box", "lower": [0.2, 0.1], "upper": [0.3, 0.2],
+      "motion": {"kind": "piston", "H": 0.1, "T": 1.2, "depth": 0.5, "order": 3}}])");
+  EXPECT_NE(error_of(j).find("case.bodies[0].motion.order"), std::string::npos) << error_of(j);
+  j["bodies"][0]["motion"] = {{"kind", "flap"}};
+  EXPECT_NE(error_of(j).find("case.bodies[0].motion.kind: unknown motion \"flap\""), std::string::npos);
+  j["bodies"][0]["motion"] = {{"kind", "piston_file"}, {"file", "/nonexistent/paddle.dat"}};
+  EXPECT_NE(error_of(j).find("/nonexistent/paddle.dat"), std::string::npos) << error_of(j);
+  j["bodies"][0]["motion"] = {{"kind", "piston"}, {"H", 0.1}, {"T", 1.2}, {"depth", 0.5}};
+  j["bodies"][0]["mass"] = 3.0;
+  EXPECT_NE(error_of(j).find("case.bodies[0].mass: a body with a prescribed motion"), std::string::npos);
+
+  j = minimal();
+  j["damping"] = nlohmann::json::parse(R"([{"x_begin": 1.0, "x_end": 1.0}])");
+  EXPECT_NE(error_of(j).find("case.damping[0].x_end"), std::string::npos) << error_of(j);
+  j["damping"] = nlohmann::json::parse(R"([{"x_begin": 0.5, "x_end": 1.0, "beta": -1}])");
+  EXPECT_NE(error_of(j).find("case.damping[0].beta"), std::string::npos);
+
+  j = minimal();
+  j["coupling"] = nlohmann::json::parse(R"({"depth": 0.4, "inlet_x": 0.0, "outlet_x": 1.0, "dt": 0.01,
+      "two_way": {"relax_width": 0.6}})");
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.relax_width: expected at most half"), std::string::npos)
+      << error_of(j);
+  j["coupling"]["two_way"] = {{"relax_width", 0.2}, {"mask", {0.6, 0.4}}};
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.mask"), std::string::npos);
+  j["coupling"]["two_way"] = {{"relax_width", 0.2}, {"mask", {0.4, 0.6}}, {"spacing", 0.05}};
+  const CaseSpec c = read_case(j);
+  ASSERT_TRUE(c.coupling.two_way.has_value());
+  EXPECT_EQ(c.coupling.two_way->settings.mask_end, 0.6);
+  EXPECT_EQ(c.coupling.two_way->x_end, 1.0);  // default: the outlet threshold
+}
+
+TEST(CaseFile, PaddleFileIsReadRelativeToTheCaseFile) {
+  const std::string dir = ::testing::TempDir() + "wb_paddle_case";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/paddle.csv") << "t,x\n0,0\n0.5,0.01\n1.0,0.0\n";
+  nlohmann::json j = minimal();
+  j["bodies"] = nlohmann::json::parse(R"([{"shape": "box", "lower": [0.2, 0.1], "upper": [0.3, 0.2],
+      "motion": {"kind": "piston_file", "file": "paddle.csv", "x_column": "x"}}])");
+  std::ofstream(dir + "/case.json") << j.dump();
+  const CaseSpec c = load_case(dir + "/case.json");
+  ASSERT_TRUE(c.bodies[0].motion);
+  EXPECT_DOUBLE_EQ(c.bodies[0].motion->displacement(0.25), 0.005);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
