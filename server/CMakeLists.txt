@@ -7,6 +7,7 @@ add_library(wb_server STATIC
   recorder.cpp
   session_logic.cpp
   two_way_coupling.cpp
+  scene_plan.cpp
   session.cpp
   broker.cpp
   control_client.cpp

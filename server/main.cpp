@@ -1,6 +1,7 @@
 // wavebroker: serves wave boundary values to SPH clients over TCP (PROTOCOL.md).
 //   wavebroker [options]          serve until SIGINT/SIGTERM
 //   wavebroker sample ...         print a wave source as CSV
+//   wavebroker plan --spec S      propose a coupled run for a scene (server/scene_plan.hpp)
 //   wavebroker ctl status|swap|shutdown ...   control a running broker
 // Only wiring: command line -> library calls.
 
@@ -17,6 +18,7 @@
 #include "server/broker.hpp"
 #include "server/control_client.hpp"
 #include "wave_sources/sample_table.hpp"
+#include "server/scene_plan.hpp"
 #include "wave_sources/source_factory.hpp"
 #include "wave_sources/validity.hpp"
 
@@ -173,6 +175,12 @@ int main(int argc, char** argv) {
   sample_cmd->add_option("--depth", sa.depth, "water depth [m] (or \"depth\" in the spec)");
   sample_cmd->add_option("--g", sa.g, "gravity [m/s^2]")->capture_default_str();
 
+  std::string plan_spec;
+  auto* plan_cmd = app.add_subcommand(
+      "plan", "propose an SPH domain, dp, buffers, gauges, wave theory, FNPF grid and coupling step for a "
+              "scene, with the estimated particles and run time (JSON on stdout, a summary on stderr)");
+  plan_cmd->add_option("--spec", plan_spec, "scene: JSON text or @file.json (docs/planning.md)")->required();
+
   CtlArgs ca;
   auto* ctl = app.add_subcommand("ctl", "control a running broker");
   ctl->require_subcommand(1);
@@ -196,6 +204,12 @@ int main(int argc, char** argv) {
   try {
     spdlog::set_level(parse_log_level(log_level));
     if (*sample_cmd) return sample(sa);
+    if (*plan_cmd) {
+      const nlohmann::json plan = server::plan_scene(json_argument(plan_spec, "--spec"));
+      std::cout << plan.dump(2) << "\n";
+      std::cerr << server::plan_summary(plan);
+      return 0;
+    }
     if (*ctl_status) return control("status", ca);
     if (*ctl_swap) return control("swap_source", ca);
     if (*ctl_shutdown) return control("shutdown", ca);

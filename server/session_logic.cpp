@@ -182,6 +182,13 @@ bool SessionLogic::attach_two_way(waves::WaveSource& source) {
   auto* fnpf = dynamic_cast<waves::fnpf::FnpfSource*>(&source);
   if (!fnpf) return false;
   two_way_->attach(*fnpf);
+  if (fnpf->model().settings().smoothing.points == 0) {
+    logger("session")->warn("session {}: two-way coupling into an fnpf source without \"smoothing\": "
+                            "the blended SPH surface carries particle noise at the grid scale, and "
+                            "without a filter both two-way runs of docs/validation/"
+                            "two_way_and_full_flume.md broke the model within 8 s; add "
+                            "\"smoothing\": {{\"points\": 13, \"order\": 10, \"every\": 1}}", id_);
+  }
   const protocol::TwoWaySettings& t = *hello_.scene.two_way;
   logger("session")->info("session {}: two-way coupling (eqs. 17-18): eta_SPH at {} positions "
                           "blended over [{}, {}] m, relaxation width {} m, mask [{}, {}] m, "

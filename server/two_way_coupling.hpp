@@ -8,8 +8,10 @@
 //
 // over [two_way_x.front(), two_way_x.back()], f_rel rising over the first B metres and falling
 // over the last B (FnpfModel::blend_surface), and nothing in the mask around the structure
-// (where the SPH surface is not a wave: the body's own faces, splashes). phi_s is left alone
-// (see blend_surface).
+// (where the SPH surface is not a wave: the body's own faces, splashes), which f_rel approaches
+// over B the same way ("relaxation functions ... close to the masked out zone", paper section
+// 5; without them the floating box's run broke the FNPF model at t = 7.6 s). phi_s is left
+// alone (see blend_surface).
 //
 // When. Once before each FNPF step (FnpfSource::set_before_step), from the newest SPH sample.
 // That sample is older than the model: the source runs at least 1.5 of its steps ahead of the

@@ -511,10 +511,16 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       t.only({"spacing", "x_begin", "x_end", "relax_width", "mask", "filter_width"});
       TwoWayCase w;
       w.spacing = positive_or(t, "spacing", 0.0);
-      w.x_begin = t.number_or("x_begin", cp.inlet_x);
-      w.x_end = t.number_or("x_end", cp.outlet_x);
-      if (!(w.x_begin >= cp.inlet_x && w.x_end <= cp.outlet_x && w.x_end > w.x_begin)) {
-        t.fail("x_end", "expected inlet_x <= x_begin < x_end <= outlet_x");
+      // A gauge closer to a threshold than 2 h (4 dp) misses fluid in its kernel and reads low
+      // (-0.24 m at the inlet threshold itself in a run): by default the stretch between WG_in
+      // and WG_out.
+      const double dp = c.geometry.dp, inside = cp.gauge_offset_dp * dp;
+      w.x_begin = t.number_or("x_begin", cp.inlet_x + inside);
+      w.x_end = t.number_or("x_end", cp.outlet_x - inside);
+      if (!(w.x_begin >= cp.inlet_x + 4.0 * dp - 1e-9 && w.x_end <= cp.outlet_x - 4.0 * dp + 1e-9 &&
+            w.x_end > w.x_begin)) {
+        t.fail("x_end", "expected inlet_x + 4 dp <= x_begin < x_end <= outlet_x - 4 dp (closer to a "
+                        "threshold the gauge's kernel reaches into the buffer and reads low)");
       }
       w.settings.relax_width = positive(t, "relax_width");
       if (2.0 * w.settings.relax_width > w.x_end - w.x_begin) {

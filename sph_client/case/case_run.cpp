@@ -159,6 +159,13 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
   }
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const BodySpec<2>& bs = bodies.spec(b);
+    if (bs.driven) {
+      const auto& motion = spec.bodies[b].motion;
+      log->info("body {}: {} particles, driven (centre ({:.5g}, {:.5g}) m at rest): {}", bs.name,
+                bodies.particle_count(b), bs.centre[0], bs.centre[1],
+                motion ? motion->describe() : std::string("prescribed motion"));
+      continue;
+    }
     log->info("body {}: {} particles, mass {:.5g} kg/m, centre of mass ({:.5g}, {:.5g}) m, "
               "inertia {:.5g} kg m^2/m{}{}{}",
               bs.name, bodies.particle_count(b), bs.mass, bs.centre[0], bs.centre[1],

@@ -39,7 +39,7 @@ namespace wavebroker::sph {
 /// "coupling.two_way": where the client samples eta_SPH for the broker's FNPF model.
 struct TwoWayCase {
   double spacing = 0.0;  ///< [m] between samples; 0: 4 dp
-  double x_begin = 0.0, x_end = 0.0;  ///< [m] the sampled stretch (default: inlet to outlet)
+  double x_begin = 0.0, x_end = 0.0;  ///< [m] the sampled stretch (default: WG_in to WG_out)
   protocol::TwoWaySettings settings;  ///< relaxation width, mask (not sampled), filter
 };
 

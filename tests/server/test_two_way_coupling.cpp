@@ -2,6 +2,7 @@
 // the blend's shape (relaxation ends, mask, untouched outside), the moving-average filter, NaN
 // samples, and a session that refuses two-way without the fnpf source and blends with it.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -44,8 +45,9 @@ TEST(TwoWayCoupling, BlendFollowsEquations17And18AndLeavesTheMaskAlone) {
     const double xi = grid.x[i];
     double expected = 0.0;
     if (xi >= 0.0 && xi <= 2.4 && !(xi >= 1.0 && xi <= 1.4)) {
-      const double edge = std::min(xi, 2.4 - xi);
-      expected = 0.01 * (edge >= 0.5 ? 1.0 : std::pow(edge / 0.5, 3.5));  // eq. (18)
+      // eq. (18), rising from both ends of the stretch and from both edges of the mask
+      const double edge = std::min({xi, 2.4 - xi, xi < 1.0 ? 1.0 - xi : xi - 1.4});
+      expected = 0.01 * (edge >= 0.5 ? 1.0 : std::pow(edge / 0.5, 3.5));
     }
     EXPECT_NEAR(eta[i], expected, 1e-15) << "x = " << xi;
   }

@@ -210,7 +210,11 @@ TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
   const CaseSpec c = read_case(j);
   ASSERT_TRUE(c.coupling.two_way.has_value());
   EXPECT_EQ(c.coupling.two_way->settings.mask_end, 0.6);
-  EXPECT_EQ(c.coupling.two_way->x_end, 1.0);  // default: the outlet threshold
+  EXPECT_NEAR(c.coupling.two_way->x_end, 1.0 - 8 * 0.02, 1e-12);  // default: WG_out
+  EXPECT_NEAR(c.coupling.two_way->x_begin, 8 * 0.02, 1e-12);        // and WG_in
+  j["coupling"]["two_way"]["x_begin"] = 0.0;  // on the threshold the gauge reads low
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.x_end: expected inlet_x + 4 dp"), std::string::npos)
+      << error_of(j);
 }
 
 TEST(CaseFile, PaddleFileIsReadRelativeToTheCaseFile) {

@@ -401,7 +401,8 @@ TEST(FnpfSource, InterpolatesTheNodesAndOnlyStepsForward) {
 
 TEST(FnpfTwoWay, BlendsTheExternalSurfaceWithTheRelaxationFunctionAndLeavesTheMask) {
   // Synthetic external surface: the model's own eta raised by 1 cm over [8, 12] m, ramp B = 1 m,
-  // mask [9.5, 10.5] m. Expected change f * 1 cm, f = ((x - 8)/B)^3.5 rising, 1 inside, falling.
+  // mask [9.5, 10.5] m. Expected change f * 1 cm, f = ((x - 8)/B)^3.5 rising, 1 inside, falling,
+  // and falling the same way towards the mask.
   auto source = make_source(flume_spec(), 0.4, 9.81);
   FnpfModel& m = dynamic_cast<FnpfSource&>(*source).model();
   source->advance_to(6.0);
@@ -414,12 +415,13 @@ TEST(FnpfTwoWay, BlendsTheExternalSurfaceWithTheRelaxationFunctionAndLeavesTheMa
   }
   const SurfaceBlend b{8.0, 12.0, 1.0, 9.5, 10.5};
   const double largest = m.blend_surface(b, xs, ext);
-  EXPECT_NEAR(largest, 0.01, 1e-12);
+  // The largest f is halfway between an end and the mask, 0.75 m from both: 0.75^3.5.
+  EXPECT_NEAR(largest, 0.01 * std::pow(0.75, 3.5), 1e-12);
   for (int i = 0; i < m.grid().nx(); ++i) {
     const double x = m.grid().x[i], change = m.eta()[i] - before[i];
     double f = 0.0;
     if (x >= 8.0 && x <= 12.0 && !(x >= 9.5 && x <= 10.5)) {
-      const double edge = std::min(x - 8.0, 12.0 - x);
+      const double edge = std::min({x - 8.0, 12.0 - x, x < 9.5 ? 9.5 - x : x - 10.5});
       f = edge >= 1.0 ? 1.0 : std::pow(edge, 3.5);
     }
     ASSERT_NEAR(change, 0.01 * f, 1e-12) << "x = " << x;

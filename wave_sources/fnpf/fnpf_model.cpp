@@ -346,8 +346,11 @@ double FnpfModel::blend_surface(const SurfaceBlend& b, std::span<const double> x
   for (int i = 0; i < grid_.nx(); ++i) {
     const double x = grid_.x[i];
     if (x < b.x_begin || x > b.x_end) continue;
-    if (b.mask_end > b.mask_begin && x >= b.mask_begin && x <= b.mask_end) continue;
-    const double edge = std::min(x - b.x_begin, b.x_end - x);
+    const bool masked = b.mask_end > b.mask_begin;
+    if (masked && x >= b.mask_begin && x <= b.mask_end) continue;
+    double edge = std::min(x - b.x_begin, b.x_end - x);
+    // The mask's edges get the same ramp: a step in eta there breaks the model's x-derivatives.
+    if (masked) edge = std::min(edge, x < b.mask_begin ? b.mask_begin - x : x - b.mask_end);
     const double f = edge >= b.width ? 1.0 : std::pow(edge / b.width, 3.5);  // eq. (18)
     const auto j = std::clamp<std::ptrdiff_t>(
         std::upper_bound(x_ext.begin(), x_ext.end(), x) - x_ext.begin(), 1,

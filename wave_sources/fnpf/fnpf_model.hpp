@@ -86,7 +86,9 @@ struct LaplaceStats {
 ///
 /// Two-way hook (paper eqs. 17, 18): eta <- (1 - f) eta + f eta_ext over [x_begin, x_end], with
 /// f = ((x - x_begin)/B)^3.5 rising over the first B metres, f = ((x_end - x)/B)^3.5 falling over
-/// the last B, f = 1 between, and f = 0 in the mask [mask_begin, mask_end] (none when equal).
+/// the last B, f = 1 between, and f = 0 in the mask [mask_begin, mask_end] (none when equal), which
+/// f approaches the same way, (distance to the mask / B)^3.5 within B of it (a step in eta at the
+/// mask's edge made the model's x-derivatives blow up within 3 s in the floating box run).
 struct SurfaceBlend {
   double x_begin = 0.0, x_end = 0.0;   ///< [m] region covered by the external surface
   double width = 0.0;                  ///< [m] B

@@ -1,0 +1,203 @@
+#include "server/scene_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "common/input_error.hpp"
+#include "common/json_fields.hpp"
+#include "wave_sources/dispersion.hpp"
+#include "wave_sources/validity.hpp"
+
+namespace wavebroker::server {
+
+namespace {
+
+constexpr double kThroughput = 1.5e6;   // particle-steps/s, 2 threads (measured 1.46-1.62 M)
+constexpr double kStepFactor = 1.07;    // measured steps / CFL estimate at dp = 0.01 m
+constexpr int kLayers = 8, kGaugeDp = 8, kBedLayers = 4;
+
+double positive(const JsonFields& f, const char* key) {
+  const double v = f.number(key);
+  if (!(v > 0.0) || !std::isfinite(v)) f.fail(key, "expected a positive number");
+  return v;
+}
+
+// Largest dp <= want that divides the depth into whole layers.
+double lattice_dp(double want, double depth) { return depth / std::ceil(depth / want - 1e-9); }
+
+double round_to(double v, double step) { return std::round(v / step) * step; }
+
+}  // namespace
+
+nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
+  const JsonFields f(spec, "plan");
+  f.only({"wave", "structure", "x_interest", "accuracy", "duration", "description"});
+  const JsonFields w(f.object("wave"), "plan.wave");
+  const bool irregular = w.has("Hs");
+  w.only(irregular ? std::initializer_list<std::string_view>{"Hs", "Tp", "depth"}
+                   : std::initializer_list<std::string_view>{"H", "T", "depth"});
+  const double H = positive(w, irregular ? "Hs" : "H");
+  const double T = positive(w, irregular ? "Tp" : "T");
+  const double d = positive(w, "depth");
+  const double k = waves::solve_dispersion(2.0 * std::numbers::pi / T, d, g);
+  const double L = 2.0 * std::numbers::pi / k;
+  if (H / d > 0.78 || H / L > 0.142 * std::tanh(k * d)) {
+    w.fail(irregular ? "Hs" : "H", "the wave breaks (H/d > 0.78 or Miche's limit): no steady theory, "
+                                   "and the SPH domain would have to hold the breaking");
+  }
+
+  nlohmann::json plan;
+  plan["wave"] = {{irregular ? "Hs" : "H", H}, {irregular ? "Tp" : "T", T}, {"depth", d},
+                  {"wavelength", L}, {"kd", k * d}, {"ursell", H * L * L / (d * d * d)},
+                  {"H_over_Hmax", H / waves::highest_wave(L, d)}};
+
+  // Theory: the cheapest one the project's advice accepts.
+  nlohmann::json theory;
+  if (irregular) {
+    theory = {{"kind", "irregular"}, {"why", "an irregular sea: linear superposition of a JONSWAP spectrum"}};
+  } else {
+    nlohmann::json rejected = nlohmann::json::array();
+    for (const char* kind : {"airy", "stokes2", "stokes3", "stokes5", "streamfunction"}) {
+      const auto warnings = waves::validity_warnings(
+          {{"kind", kind}, {"H", H}, {"wavelength", L}, {"depth", d}});
+      if (warnings.empty() || std::string(kind) == "streamfunction") {
+        theory = {{"kind", kind},
+                  {"why", std::string("the cheapest theory without a validity warning (Ursell ") +
+                              std::to_string(H * L * L / (d * d * d)).substr(0, 5) + ", H/H_max " +
+                              std::to_string(H / waves::highest_wave(L, d)).substr(0, 5) + ")"},
+                  {"cheaper_rejected", rejected}};
+        break;
+      }
+      rejected.push_back({{"kind", kind}, {"why", warnings.front()}});
+    }
+  }
+  plan["theory"] = theory;
+
+  // Structure and resolution.
+  const std::string accuracy = f.string_or("accuracy", "paper");
+  double per = 0.0;
+  if (accuracy == "screening") {
+    per = 5.0;
+  } else if (accuracy == "paper") {
+    per = 10.0;
+  } else if (accuracy == "fine") {
+    per = 20.0;
+  } else {
+    f.fail("accuracy", "expected \"screening\", \"paper\" or \"fine\"");
+  }
+  double x_front = 0.0, x_back = 0.0, smallest = std::numeric_limits<double>::infinity();
+  bool floating = false, extracts = false, structure = false;
+  if (f.has("structure")) {
+    structure = true;
+    const JsonFields s(f.object("structure"), "plan.structure");
+    s.only({"x", "length", "draft", "floating", "extracts_energy"});
+    const double x = s.number("x");
+    if (!std::isfinite(x)) s.fail("x", "expected a finite number [m]");
+    const double len = positive(s, "length");
+    const double draft = positive(s, "draft");
+    const auto flag = [&](const char* key) {
+      if (!s.has(key)) return false;
+      const auto& v = s.any(key);
+      if (!v.is_boolean()) s.fail(key, "expected true or false");
+      return v.get<bool>();
+    };
+    floating = flag("floating");
+    extracts = flag("extracts_energy");
+    x_front = x - 0.5 * len;
+    x_back = x + 0.5 * len;
+    smallest = std::min(len, draft);
+  } else {
+    const double x = f.number_or("x_interest", 0.0);
+    if (!std::isfinite(x)) f.fail("x_interest", "expected a finite number [m]");
+    x_front = x - 0.25 * L;  // 2 L around it: 0.75 L + 0.5 L + 0.75 L
+    x_back = x + 0.25 * L;
+  }
+  const double dp = lattice_dp(std::min(H / per, smallest / per), d);
+  const double h = 2.0 * dp;
+
+  const double x_in = round_to(x_front - 0.75 * L, dp);
+  const double x_out = round_to(x_back + (structure ? 1.0 : 0.75) * L + (floating ? L : 0.0), dp);
+  const double length = x_out - x_in;
+  nlohmann::json gauges = nlohmann::json::array();
+  gauges.push_back(x_in + kGaugeDp * dp);
+  gauges.push_back(x_out - kGaugeDp * dp);
+  plan["sph"] = {
+      {"dp", dp}, {"h", h}, {"inlet_x", x_in}, {"outlet_x", x_out}, {"length", length},
+      {"length_in_wavelengths", length / L}, {"layers", kLayers}, {"gauge_offset_dp", kGaugeDp},
+      {"gauges_x", gauges},
+      {"why", "dp = min(H, smallest structure dimension) / " + std::to_string(static_cast<int>(per)) +
+                  " (accuracy \"" + accuracy + "\"), on the depth's lattice; inlet 0.75 L before the "
+                  "structure, outlet 1 L behind it" + (floating ? " + 1 L of drift" : "") +
+                  "; 8 buffer layers, WG_in/WG_out 8 dp inside them (flume sweep)"}};
+
+  // FNPF far field: generation 2 L ending 1 L before the inlet (1 L gave 0.8 H at the inlet),
+  // absorption 3 L from 2 L after the outlet (the validated 20 m flume's proportions).
+  const double fx0 = round_to(x_in - 3.0 * L, 0.01);
+  const double fx1 = round_to(x_out + 5.0 * L, 0.01);
+  const double dx = L / 40.0, fdt = T / 100.0;
+  const nlohmann::json target = irregular
+                                    ? nlohmann::json{{"kind", "irregular"}, {"Hs", H}, {"Tp", T}}
+                                    : nlohmann::json{{"kind", "streamfunction"}, {"H", H}, {"T", T}};
+  plan["fnpf"] = {{"kind", "fnpf"}, {"x0", fx0}, {"length", fx1 - fx0}, {"dx", dx}, {"levels", 9},
+                  {"dt", fdt}, {"generation", {{"x_begin", fx0}, {"x_end", fx0 + 2.0 * L}}},
+                  {"absorption", {{"x_begin", fx1 - 3.0 * L}, {"x_end", fx1}}}, {"ramp", 2.0 * T},
+                  {"target", target}};
+  plan["source_advice"] =
+      "over a flat bed with a regular wave the analytic theory above is enough at the inlet "
+      "(broker cost 2-6 us a step against milliseconds for the FNPF model); use the fnpf source "
+      "for bathymetry, measured or irregular far fields, and for two-way coupling";
+
+  const double dt_c = T / 120.0;
+  plan["coupling"] = {{"dt", dt_c}, {"two_way", extracts},
+                      {"why", extracts ? "the structure takes energy out of the wave: two-way carries "
+                                         "the reduced wave on in the FNPF domain (paper section 5)"
+                                       : "one-way: nothing downstream needs the structure's effect "
+                                         "(the paper's advice; two-way was not more accurate there)"}};
+
+  // Cost.
+  const double duration = f.number_or("duration", 20.0 * T);
+  if (!(duration > 0.0) || !std::isfinite(duration)) f.fail("duration", "expected a positive number [s]");
+  const double fluid = length * d / (dp * dp);
+  const double bed = kBedLayers * (length + 2.0 * kLayers * dp + 0.8) / dp;
+  const double buffers = 2.0 * kLayers * d / dp;
+  const double body = structure ? (x_back - x_front) * std::min(smallest * 2.0, d) / (dp * dp) : 0.0;
+  const double particles = fluid + bed + buffers + body;
+  const double c0 = 20.0 * std::sqrt(g * d);
+  const double steps = kStepFactor / (0.2 * h / c0);
+  const double s_per_s = particles * steps / kThroughput;
+  plan["estimate"] = {{"particles", std::lround(particles)},
+                      {"fluid_particles", std::lround(fluid)},
+                      {"steps_per_simulated_second", std::lround(steps)},
+                      {"wall_s_per_simulated_second", s_per_s},
+                      {"duration", duration},
+                      {"wall_s", s_per_s * duration},
+                      {"from", "1.5 M particle-steps/s on 2 threads and 1.07 x the CFL step count "
+                               "(docs/validation/two_way_and_full_flume.md)"}};
+  return plan;
+}
+
+std::string plan_summary(const nlohmann::json& p) {
+  char buf[1024];
+  const auto& s = p["sph"];
+  const auto& e = p["estimate"];
+  std::snprintf(buf, sizeof buf,
+                "theory: %s (%s)\n"
+                "SPH: dp = %.4g m, x = %.4g .. %.4g m (%.3g m, %.2f wavelengths), %d buffer layers, "
+                "gauges %d dp inside\n"
+                "FNPF: x = %.4g .. %.4g m, dx = %.4g m, dt = %.4g s; coupling dt = %.4g s, %s\n"
+                "estimate: %ld particles, %.0f s wall per simulated second, %.0f s for %.4g s\n",
+                p["theory"]["kind"].get<std::string>().c_str(), p["theory"]["why"].get<std::string>().c_str(),
+                s["dp"].get<double>(), s["inlet_x"].get<double>(), s["outlet_x"].get<double>(),
+                s["length"].get<double>(), s["length_in_wavelengths"].get<double>(), s["layers"].get<int>(),
+                s["gauge_offset_dp"].get<int>(), p["fnpf"]["x0"].get<double>(),
+                p["fnpf"]["x0"].get<double>() + p["fnpf"]["length"].get<double>(), p["fnpf"]["dx"].get<double>(),
+                p["fnpf"]["dt"].get<double>(), p["coupling"]["dt"].get<double>(),
+                p["coupling"]["two_way"].get<bool>() ? "two-way" : "one-way", e["particles"].get<long>(),
+                e["wall_s_per_simulated_second"].get<double>(), e["wall_s"].get<double>(),
+                e["duration"].get<double>());
+  return buf;
+}
+
+}  // namespace wavebroker::server

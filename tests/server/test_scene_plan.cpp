@@ -1,0 +1,81 @@
+// `wavebroker plan` (server/scene_plan.hpp): its proposals for the paper's scenes against what
+// the paper used, the theory choice, the cost estimate against this project's measured run, and
+// clear errors.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/input_error.hpp"
+#include "server/scene_plan.hpp"
+
+namespace wavebroker::server {
+namespace {
+
+using ::testing::HasSubstr;
+
+nlohmann::json paper_box() {
+  return nlohmann::json::parse(R"({"wave": {"H": 0.1, "T": 1.2, "depth": 0.4},
+      "structure": {"x": 5.5, "length": 0.3, "draft": 0.1, "floating": true}})");
+}
+
+TEST(ScenePlan, ThePapersFloatingBoxGetsThePapersResolutionAndDomain) {
+  const nlohmann::json p = plan_scene(paper_box());
+  // The paper (section 5): dp = 0.01 m, SPH from x = 4.0 m, 6.12 m long, 8 layers.
+  EXPECT_DOUBLE_EQ(p["sph"]["dp"].get<double>(), 0.01);
+  EXPECT_NEAR(p["sph"]["inlet_x"].get<double>(), 4.0, 0.15);
+  EXPECT_NEAR(p["sph"]["length"].get<double>(), 6.12, 0.1 * 6.12);
+  EXPECT_EQ(p["sph"]["layers"], 8);
+  EXPECT_EQ(p["theory"]["kind"], "stokes5");  // H/H_max 0.44: beyond what Stokes 2/3 carry well
+  EXPECT_EQ(p["theory"]["cheaper_rejected"].size(), 3u);
+  EXPECT_FALSE(p["coupling"]["two_way"].get<bool>());  // the paper: one-way is enough here
+  EXPECT_NEAR(p["coupling"]["dt"].get<double>(), 0.01, 1e-12);
+  // The FNPF grid validated for this wave (dx 0.05 m, dt 0.012 s).
+  EXPECT_NEAR(p["fnpf"]["dx"].get<double>(), 0.05, 0.003);
+  EXPECT_NEAR(p["fnpf"]["dt"].get<double>(), 0.012, 1e-12);
+  EXPECT_LT(p["fnpf"]["x0"].get<double>(), p["sph"]["inlet_x"].get<double>() - 1.9);
+  // Cost against the measured run (dp 0.01 m, 6.12 m: 28,188 particles, 184 s per simulated
+  // second on 2 threads): the same cost per particle within 15 %.
+  const double per_particle = p["estimate"]["wall_s_per_simulated_second"].get<double>() /
+                              p["estimate"]["particles"].get<double>();
+  EXPECT_NEAR(per_particle / (184.0 / 28188.0), 1.0, 0.15);
+}
+
+TEST(ScenePlan, ScreeningAnEmptyFlumeAndACheaperTheoryForASmallWave) {
+  nlohmann::json s = nlohmann::json::parse(R"({"wave": {"H": 0.1, "T": 1.2, "depth": 0.4},
+      "x_interest": 2.0, "accuracy": "screening"})");
+  const nlohmann::json p = plan_scene(s);
+  EXPECT_DOUBLE_EQ(p["sph"]["dp"].get<double>(), 0.02);  // H/5, as examples/flume_2d
+  EXPECT_NEAR(p["sph"]["length_in_wavelengths"].get<double>(), 2.0, 0.02);
+  EXPECT_NEAR(p["sph"]["inlet_x"].get<double>() + p["sph"]["outlet_x"].get<double>(), 4.0, 0.03);
+  s["wave"]["H"] = 0.01;  // H/H_max 0.04, Ursell 0.6: linear theory is enough
+  EXPECT_EQ(plan_scene(s)["theory"]["kind"], "airy");
+  s["structure"] = {{"x", 2.0}, {"length", 0.3}, {"draft", 0.1}, {"extracts_energy", true}};
+  s.erase("x_interest");
+  EXPECT_TRUE(plan_scene(s)["coupling"]["two_way"].get<bool>());
+}
+
+TEST(ScenePlan, BadScenesNameTheKey) {
+  const auto error = [](nlohmann::json j) {
+    try {
+      plan_scene(j);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  nlohmann::json j = paper_box();
+  j["wave"]["H"] = 0.35;  // H/d 0.875
+  EXPECT_THAT(error(j), HasSubstr("plan.wave.H: the wave breaks"));
+  j = paper_box();
+  j["accuracy"] = "best";
+  EXPECT_THAT(error(j), HasSubstr("plan.accuracy"));
+  j = paper_box();
+  j["structure"]["width"] = 1.0;
+  EXPECT_THAT(error(j), HasSubstr("plan.structure.width: unknown key"));
+  j = paper_box();
+  j["wave"].erase("T");
+  EXPECT_THAT(error(j), HasSubstr("plan.wave.T"));
+}
+
+}  // namespace
+}  // namespace wavebroker::server
