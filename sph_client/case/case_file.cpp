@@ -196,7 +196,7 @@ BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& sh
                    const std::string& base_dir) {
   const JsonFields f(j, where);
   f.only({"name", "shape", "lower", "upper", "points", "mass", "density", "relative_density",
-          "centre_of_mass", "inertia", "fixed", "velocity", "omega", "motion"});
+          "centre_of_mass", "inertia", "fixed", "velocity", "omega", "motion", "damping"});
   nlohmann::json shape_keys = nlohmann::json::object();
   for (const char* k : {"shape", "lower", "upper", "points"}) {
     if (j.contains(k)) shape_keys[k] = j[k];
@@ -214,7 +214,7 @@ BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& sh
   const int given = int(f.has("mass")) + int(f.has("density")) + int(f.has("relative_density"));
   if (f.has("motion")) {
     for (const char* k : {"mass", "density", "relative_density", "centre_of_mass", "inertia", "fixed",
-                          "velocity", "omega"}) {
+                          "velocity", "omega", "damping"}) {
       if (f.has(k)) f.fail(k, "a body with a prescribed motion takes no mass properties or initial velocity");
     }
     b.motion = read_motion(f, base_dir);
@@ -256,6 +256,15 @@ BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& sh
     }
   }
   if (f.has("velocity")) b.velocity = vec2(f, "velocity");
+  if (f.has("damping")) {  // linear dampers (a power take-off): {"x", "z" [N s/m per m], "theta" [N m s per m]}
+    const JsonFields dmp(f.object("damping"), f.path("damping"));
+    dmp.only({"x", "z", "theta"});
+    for (int k = 0; k < 3; ++k) {
+      const char* key = k == 0 ? "x" : (k == 1 ? "z" : "theta");
+      b.damping[k] = dmp.number_or(key, 0.0);
+      if (!(b.damping[k] >= 0.0) || !std::isfinite(b.damping[k])) dmp.fail(key, "expected a number >= 0");
+    }
+  }
   b.omega = f.number_or("omega", 0.0);
   if (!std::isfinite(b.omega)) f.fail("omega", "expected a finite number [rad/s]");
   return b;

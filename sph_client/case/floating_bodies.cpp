@@ -80,6 +80,8 @@ RigidBodies<2> make_bodies(const std::vector<BodyCase>& bodies, const std::vecto
     s.fixed = c.fixed;
     s.velocity = c.velocity;
     s.omega(0) = -c.omega;  // about +y in the case file, anticlockwise from +x inside
+    s.damping = Vec<2>(c.damping[0], c.damping[1]);
+    s.angular_damping(0) = c.damping[2];  // a damper does not care about the sign convention
     try {
       out.add(s, geo.particles, members);
     } catch (const InputError& e) {

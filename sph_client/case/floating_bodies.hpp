@@ -9,7 +9,8 @@
 // inertia: given ("centre_of_mass" [m], "inertia" [kg m^2 per m]) or those of the body's cells
 // carrying equal masses (sph::mass_properties_from_cells: M (a^2 + b^2) / 12 for an a x b box on
 // the lattice). "fixed": DOFs held ("x", "z", "theta"); "velocity", "omega": initial motion
-// ("omega" about +y, as body.csv's pitch: see body_row).
+// ("omega" about +y, as body.csv's pitch: see body_row). "damping": linear dampers {"x", "z",
+// "theta"} (a power take-off; sph::BodySpec::damping).
 //
 // Prescribed motion ("motion", a piston wavemaker paddle: wave_sources/piston_wavemaker.hpp):
 // {"kind": "piston", H, T, depth, order 1|2, ramp_periods} or {"kind": "piston_file", file,
@@ -39,6 +40,7 @@ struct BodyCase {
   std::array<bool, 3> fixed{};      ///< x, z, theta
   Vec<2> velocity = Vec<2>::Zero(); ///< [m/s]
   double omega = 0.0;               ///< [rad/s], about +y (see body_row)
+  std::array<double, 3> damping{};  ///< linear dampers on x, z [N s/m per m], theta [N m s per m]
   /// Prescribed motion (a piston paddle): x(t) = x0 + X(t); null: the body floats.
   std::shared_ptr<const waves::PistonSignal> motion;
   std::string where;                ///< "case.bodies[0]", for errors

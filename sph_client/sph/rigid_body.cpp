@@ -94,6 +94,9 @@ std::size_t RigidBodies<D>::add(const BodySpec<D>& spec, Particles<D>& P,
           where + ".inertia", "expected a symmetric positive definite inertia [kg m^2]");
   require(spec.centre.allFinite() && spec.velocity.allFinite() && spec.omega.allFinite(), where,
           "centre, velocity and omega must be finite");
+  require(spec.damping.allFinite() && (spec.damping.array() >= 0.0).all() &&
+              spec.angular_damping.allFinite() && (spec.angular_damping.array() >= 0.0).all(),
+          where + ".damping", "expected finite dampers >= 0");
   require(!members.empty(), where, "has no particles");
   require(members_.size() + members.size() < std::numeric_limits<std::uint32_t>::max(), where,
           "too many body particles");
@@ -150,7 +153,8 @@ void RigidBodies<D>::sum_forces(const Particles<D>& P, const Rates<D>& r) {
 
 template <int D>
 Vec<D> RigidBodies<D>::acceleration(std::size_t b) const {
-  Vec<D> a = states_[b].force / specs_[b].mass + gravity_;
+  const Vec<D> damper = -specs_[b].damping.cwiseProduct(states_[b].velocity);
+  Vec<D> a = (states_[b].force + damper) / specs_[b].mass + gravity_;
   for (int d = 0; d < D; ++d) {
     if (specs_[b].fixed[d]) a[d] = 0.0;
   }
@@ -160,12 +164,13 @@ Vec<D> RigidBodies<D>::acceleration(std::size_t b) const {
 template <int D>
 AngVec<D> RigidBodies<D>::angular_acceleration(std::size_t b) const {
   const BodyState<D>& s = states_[b];
+  const AngVec<D> moment = s.moment - specs_[b].angular_damping.cwiseProduct(s.omega);
   AngVec<D> alpha;
   if constexpr (D == 2) {
-    alpha = s.moment / specs_[b].inertia(0, 0);
+    alpha = moment / specs_[b].inertia(0, 0);
   } else {
     const Eigen::Matrix3d I = s.rotation * specs_[b].inertia * s.rotation.transpose();
-    alpha = I.ldlt().solve(s.moment - s.omega.cross(I * s.omega));
+    alpha = I.ldlt().solve(moment - s.omega.cross(I * s.omega));
   }
   for (int k = 0; k < alpha.size(); ++k) {
     if (specs_[b].fixed[D + k]) alpha[k] = 0.0;

@@ -16,6 +16,9 @@
 //
 //   dV/dt = F / M + g,     I dOmega/dt = T - Omega x (I Omega)   (I = R I0 R^T in 3-D; the last
 //                                                                 term vanishes in 2-D)
+//
+// plus optional linear dampers (BodySpec::damping: F_i -= c_i V_i, T_k -= c_k Omega_k), taken at
+// the stage's velocity like the fluid force (explicit).
 //   dX/dt = V,             dR/dt = [Omega]x R                     (2-D: d theta/dt = Omega)
 //
 // and the particles move rigidly: x_i = X + R r_i, v_i = V + Omega x (x_i - X), ghost_i = R g_i,
@@ -90,6 +93,11 @@ struct BodySpec {
   Vec<D> velocity = Vec<D>::Zero();    ///< initial V [m/s]
   AngVec<D> omega = AngVec<D>::Zero(); ///< initial Omega [rad/s]
   std::array<bool, kBodyDofs<D>> fixed{};  ///< fixed DOFs (see the header)
+  /// Linear dampers on the body (a power take-off, or a mooring's damping): F = -damping_i V_i
+  /// per world axis [N s/m, per m of span in 2-D] and T = -angular_damping_k Omega_k [N m s];
+  /// the power taken out is sum damping_i V_i^2 + angular_damping_k Omega_k^2. Zero: none.
+  Vec<D> damping = Vec<D>::Zero();
+  AngVec<D> angular_damping = AngVec<D>::Zero();
   /// Prescribed translation (see the header): driven(t, s, ds_dt) gives s(t) [m] and s'(t) [m/s].
   /// Set: mass, inertia, fixed and the initial velocities are not used.
   std::function<void(double t, Vec<D>& s, Vec<D>& ds_dt)> driven;

@@ -102,6 +102,8 @@ RigidBodies<2> run(const BodySpec<2>& spec_in, bool verlet, double dt, double t_
   spec.velocity = spec_in.velocity;
   spec.omega = spec_in.omega;
   spec.fixed = spec_in.fixed;
+  spec.damping = spec_in.damping;
+  spec.angular_damping = spec_in.angular_damping;
   RigidBodies<2> bodies;
   bodies.add(spec, P, idx);
   bodies.set_gravity(Vec<2>(0.0, -9.81));
@@ -189,6 +191,33 @@ TEST(RigidBody, SpringsAreSecondOrderInTimeAndFixedDofsStayPut) {
     EXPECT_NEAR(order_t, 2.0, 0.1) << verlet << " err " << err_t[0] << " " << err_t[1];
     EXPECT_LT(err_x[1], 1e-5);
     EXPECT_LT(err_t[1], 1e-5);
+  }
+}
+
+TEST(RigidBody, LinearDamperDecaysTheVelocityExponentiallyAtSecondOrder) {
+  // Gravity balanced by a constant push (6 particles of 10 kg/m at 9.81 m/s^2 on M = 60 kg/m),
+  // dampers c = 30 N s/m per m on x and z and 3 N m s on theta: V(t) = V0 exp(-c t / M),
+  // Omega(t) = Omega0 exp(-c_t t / I). Observed order in dt: 2.00 in both schemes.
+  BodySpec<2> spec;
+  spec.mass = 60.0;
+  spec.velocity = Vec<2>(0.5, 0.2);
+  spec.omega(0) = 1.0;
+  spec.damping = Vec<2>(30.0, 30.0);
+  spec.angular_damping(0) = 3.0;
+  const auto lift = [](const Particles<2>&, const RigidBodies<2>&, std::size_t) { return Vec<2>(0.0, 9.81); };
+  for (bool verlet : {false, true}) {
+    double err[2];
+    for (int k = 0; k < 2; ++k) {
+      const double dt = 2e-3 / (1 << k), t = 1.0;
+      const RigidBodies<2> b = run(spec, verlet, dt, t, lift);
+      const double decay = std::exp(-30.0 / 60.0 * t);
+      const double I = b.spec(0).inertia(0, 0);
+      err[k] = std::abs(b.state(0).velocity[0] - 0.5 * decay) + std::abs(b.state(0).velocity[1] - 0.2 * decay) +
+               std::abs(b.state(0).omega[0] - std::exp(-3.0 / I * t));
+      EXPECT_NEAR(b.state(0).centre[0], 0.5 * 60.0 / 30.0 * (1.0 - decay), 1e-4) << verlet;
+    }
+    const double order = std::log2(err[0] / err[1]);
+    EXPECT_NEAR(order, 2.0, 0.1) << verlet << ": errors " << err[0] << ", " << err[1];  // 2.005, 2.000
   }
 }
 

@@ -189,8 +189,14 @@ TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
   EXPECT_NE(error_of(j).find("case.bodies[0].motion.kind: unknown motion \"flap\""), std::string::npos);
   j["bodies"][0]["motion"] = {{"kind", "piston_file"}, {"file", "/nonexistent/paddle.dat"}};
   EXPECT_NE(error_of(j).find("/nonexistent/paddle.dat"), std::string::npos) << error_of(j);
-  j["bodies"][0]["motion"] = {{"kind", "piston"}, {"H", 0.1}, {"T", 1.2}, {"depth", 0.5}};
+  j["bodies"][0].erase("motion");
   j["bodies"][0]["mass"] = 3.0;
+  j["bodies"][0]["damping"] = {{"z", 40.0}, {"theta", 2.0}};
+  ASSERT_EQ(read_case(j).bodies[0].damping[1], 40.0);
+  j["bodies"][0]["damping"] = {{"z", -1.0}};
+  EXPECT_NE(error_of(j).find("case.bodies[0].damping.z"), std::string::npos) << error_of(j);
+  j["bodies"][0].erase("damping");
+  j["bodies"][0]["motion"] = {{"kind", "piston"}, {"H", 0.1}, {"T", 1.2}, {"depth", 0.5}};
   EXPECT_NE(error_of(j).find("case.bodies[0].mass: a body with a prescribed motion"), std::string::npos);
 
   j = minimal();
