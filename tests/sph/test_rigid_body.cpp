@@ -92,6 +92,24 @@ TEST(RigidBody, BadSpecsAreRefused) {
 
 // Runs a body of 3 x 2 cells for t_end with fixed dt under the per-particle accelerations
 // acc(P, bodies) (the stand-in for the fluid), with the chosen scheme; returns the bodies.
+// Steps P with the bodies moved by the integrator's motion hook: Verlet (Euler every
+// euler_every steps, 0: only the first) or Symplectic.
+void step_bodies(Particles<2>& P, RigidBodies<2>& bodies, const RatesFunction<2>& rates, bool verlet,
+                 int euler_every, double dt, long steps) {
+  MotionHook<2> hook = [&](Particles<2>& s, const Rates<2>& r, MotionStage st, double h) {
+    bodies.update(s, r, st, h);
+  };
+  if (verlet) {
+    VerletIntegrator<2> integ(rates, euler_every);
+    integ.set_motion_hook(hook);
+    for (long n = 0; n < steps; ++n) integ.step(P, dt);
+  } else {
+    SymplecticIntegrator<2> integ(rates);
+    integ.set_motion_hook(hook);
+    for (long n = 0; n < steps; ++n) integ.step(P, dt);
+  }
+}
+
 template <class Acc>
 RigidBodies<2> run(const BodySpec<2>& spec_in, bool verlet, double dt, double t_end, Acc acc,
                    Particles<2>* out = nullptr) {
@@ -110,19 +128,7 @@ RigidBodies<2> run(const BodySpec<2>& spec_in, bool verlet, double dt, double t_
   RatesFunction<2> rates = [&](const Particles<2>& s, Rates<2>& r) {
     for (std::size_t i = 0; i < s.size(); ++i) r.acc[i] = acc(s, bodies, i);
   };
-  MotionHook<2> hook = [&](Particles<2>& s, const Rates<2>& r, MotionStage st, double h) {
-    bodies.update(s, r, st, h);
-  };
-  const auto steps = static_cast<long>(std::lround(t_end / dt));
-  if (verlet) {
-    VerletIntegrator<2> integ(rates, 0);
-    integ.set_motion_hook(hook);
-    for (long n = 0; n < steps; ++n) integ.step(P, dt);
-  } else {
-    SymplecticIntegrator<2> integ(rates);
-    integ.set_motion_hook(hook);
-    for (long n = 0; n < steps; ++n) integ.step(P, dt);
-  }
+  step_bodies(P, bodies, rates, verlet, 0, dt, std::lround(t_end / dt));
   if (out) *out = P;
   return bodies;
 }
@@ -247,19 +253,8 @@ TEST(RigidBody, DrivenBodyIsAtItsPrescribedPlaceAtEveryStageOfBothSchemes) {
       ++evaluations;
       for (std::size_t i = 0; i < s.size(); ++i) r.acc[i] = Vec<2>(5.0, 0.0);
     };
-    MotionHook<2> hook = [&](Particles<2>& s, const Rates<2>& r, MotionStage st, double h) {
-      bodies.update(s, r, st, h);
-    };
     const long steps = 500;
-    if (verlet) {
-      VerletIntegrator<2> integ(rates, 40);
-      integ.set_motion_hook(hook);
-      for (long n = 0; n < steps; ++n) integ.step(P, dt);
-    } else {
-      SymplecticIntegrator<2> integ(rates);
-      integ.set_motion_hook(hook);
-      for (long n = 0; n < steps; ++n) integ.step(P, dt);
-    }
+    step_bodies(P, bodies, rates, verlet, 40, dt, steps);
     const double t = steps * dt;
     EXPECT_LT(worst_stage, 1e-12) << verlet;
     const BodyState<2>& st = bodies.state(0);

@@ -15,14 +15,20 @@
 namespace wavebroker::waves {
 namespace {
 
-TEST(PistonWavemaker, StrokeOfThePapersWaveMatchesDualSPHysics) {
-  // d = 0.4 m, T = 1.2 s, H = 0.1 m: DualSPHysics logs "Stroke 0.0806616" (the note, section 4).
+// The paper's wave: d = 0.4 m, T = 1.2 s, H = 0.1 m.
+RegularPistonSpec papers_wave(int order, double ramp_periods = 2) {
   RegularPistonSpec s;
   s.H = 0.1;
   s.T = 1.2;
   s.depth = 0.4;
-  s.order = 1;
-  const PistonSignal p = PistonSignal::regular(s);
+  s.order = order;
+  s.ramp_periods = ramp_periods;
+  return s;
+}
+
+TEST(PistonWavemaker, StrokeOfThePapersWaveMatchesDualSPHysics) {
+  // d = 0.4 m, T = 1.2 s, H = 0.1 m: DualSPHysics logs "Stroke 0.0806616" (the note, section 4).
+  const PistonSignal p = PistonSignal::regular(papers_wave(1));
   EXPECT_NEAR(p.stroke(), 0.0806616, 2e-6);
   EXPECT_EQ(p.second_order(), 0.0);
 }
@@ -36,12 +42,7 @@ TEST(PistonWavemaker, TransferFunctionLimits) {
 }
 
 TEST(PistonWavemaker, VelocityIsTheDerivativeOfTheDisplacement) {
-  RegularPistonSpec s;
-  s.H = 0.1;
-  s.T = 1.2;
-  s.depth = 0.4;
-  s.order = 2;
-  s.ramp_periods = 2;
+  const RegularPistonSpec s = papers_wave(2, 2);
   const PistonSignal p = PistonSignal::regular(s);
   // kd = 1.2980: 3 cosh kd / sinh^3 kd = 1.21323 < 2 / m1 = 1.61323, so X2 = -0.400 H^2 / (32 d)
   // = -3.12498e-4 m (evaluated separately with scipy's root finder for k).
@@ -85,11 +86,7 @@ TEST(PistonWavemaker, FromSamplesMeetsTheSamplesAndHasASmoothVelocity) {
 }
 
 TEST(PistonWavemaker, RefusesBadSpecs) {
-  RegularPistonSpec s;
-  s.H = 0.1;
-  s.T = 1.2;
-  s.depth = 0.4;
-  s.order = 3;
+  RegularPistonSpec s = papers_wave(3);
   EXPECT_THROW(PistonSignal::regular(s), InputError);
   s.order = 1;
   s.T = -1.0;
