@@ -128,17 +128,19 @@ AbsorptionSettings absorption_from(const json& j, const std::string& path) {
 }
 
 json two_way_json(const TwoWaySettings& t) {
-  json j = {{"relax_width", t.relax_width}, {"filter_width", t.filter_width}};
+  json j = {{"relax_width", t.relax_width}, {"filter_width", t.filter_width},
+            {"relax_time", t.relax_time}};
   if (t.mask_end > t.mask_begin) j["mask"] = {t.mask_begin, t.mask_end};
   return j;
 }
 
 TwoWaySettings two_way_from(const json& j, const std::string& path) {
   JsonFields f(j, path);
-  f.only({"relax_width", "mask", "filter_width"});
+  f.only({"relax_width", "mask", "filter_width", "relax_time"});
   TwoWaySettings t;
   t.relax_width = f.number("relax_width");
   t.filter_width = f.number_or("filter_width", 0.0);
+  t.relax_time = f.number_or("relax_time", TwoWaySettings{}.relax_time);
   if (f.has("mask")) {
     const std::vector<double> m = f.numbers("mask", 2);
     if (m.size() != 2) f.fail("mask", "expected [x_begin, x_end] [m]");
@@ -488,6 +490,7 @@ void check_two_way(const TwoWaySettings& t, const std::vector<double>& x) {
         "two_way_x's stretch (" + std::to_string(x.back() - x.front()) + " m)");
   }
   if (!std::isfinite(t.filter_width) || t.filter_width < 0.0) bad("filter_width must be finite and >= 0");
+  if (!std::isfinite(t.relax_time) || t.relax_time < 0.0) bad("relax_time must be finite and >= 0 (0: overwrite)");
   if (!std::isfinite(t.mask_begin) || !std::isfinite(t.mask_end) || t.mask_end < t.mask_begin) {
     bad("mask must be [x_begin, x_end] with x_begin <= x_end");
   }

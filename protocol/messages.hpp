@@ -51,6 +51,10 @@ struct TwoWaySettings {
   double mask_begin = 0.0;   ///< [m] a stretch around the structure left out (none when equal)
   double mask_end = 0.0;
   double filter_width = 0.0;  ///< [m] moving average of eta_SPH along x; 0: none
+  /// [s] nudging time scale tau: each FNPF step of dt moves eta by (1 - exp(-dt / tau)) f_rel of
+  /// its difference from eta_SPH; 0 overwrites (eq. 17 as the paper applies it). The default is
+  /// why the heaving box with a damper runs (docs/validation/two_way_and_full_flume.md).
+  double relax_time = 0.05;
 };
 
 /// What the SPH client tells the broker about its domain in the hello.

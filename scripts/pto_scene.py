@@ -4,9 +4,10 @@ heaving against a linear damper (a power take-off, 200 N s/m per m) that takes e
 wave. One-way, the FNPF far field never learns of it; two-way, the wave that leaves the SPH
 domain goes on in the FNPF model; the full SPH flume (piston, damping zone) is the reference.
 
-Usage: /usr/bin/python3 scripts/pto_scene.py RUN_DIR [--report-only]
-Runs the three variants of scripts/speed_vs_accuracy.py's floating-box configurations (same
-domains, dp = 0.02 m, 15 s, 2 threads, one at a time: about 25 minutes) and prints the mean
+Usage: /usr/bin/python3 scripts/pto_scene.py RUN_DIR [--only NAME[,NAME]] [--report-only]
+Runs four variants of scripts/speed_vs_accuracy.py's floating-box configurations (one-way,
+two-way nudged (the default), two-way overwriting (the paper's eq. 17), full SPH flume; same
+domains, dp = 0.02 m, 15 s, 2 threads, one at a time: about 35 minutes) and prints the mean
 zero-up-crossing wave height over t = 10.5-14.5 s along the flume: in the SPH domain (gauges), and
 beyond it in the FNPF model (coupled) or the SPH flume itself (full).
 """
@@ -23,9 +24,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import speed_vs_accuracy as sva  # noqa: E402
 
-RUNS = [("pto_one_way", "box_fnpf_one_way_dp0.02"), ("pto_two_way", "box_fnpf_two_way_dp0.02"),
+RUNS = [("pto_one_way", "box_fnpf_one_way_dp0.02"), ("pto_two_way", "box_fnpf_two_way_nudged_dp0.02"),
+        ("pto_two_way_overwrite", "box_fnpf_two_way_dp0.02"),
         ("pto_full", "box_full_dp0.02")]
-WINDOW = (10.5, 14.5)  # the two-way run stopped at 14.76 s (see the doc)
+WINDOW = (10.5, 14.5)  # the overwriting two-way run stopped at 14.76 s (see the doc)
 
 
 def case_for(name, base, d):
@@ -55,6 +57,9 @@ def report(out):
     import h5py
     for name, _ in RUNS:
         d = os.path.join(out, name)
+        if not os.path.exists(os.path.join(d, "gauges.csv")):
+            print(f"{name}: not run")
+            continue
         rows = list(csv.DictReader(open(os.path.join(d, "gauges.csv"))))
         line = [name]
         if name == "pto_full":
@@ -80,8 +85,11 @@ def report(out):
 
 def main():
     out = sys.argv[1]
+    only = sys.argv[sys.argv.index("--only") + 1].split(",") if "--only" in sys.argv else None
     if "--report-only" not in sys.argv:
         for name, base in RUNS:
+            if only and name not in only:
+                continue
             d = os.path.join(out, name)
             os.makedirs(d, exist_ok=True)
             case = os.path.join(d, "case.json")

@@ -192,10 +192,10 @@ bool SessionLogic::attach_two_way(waves::WaveSource& source) {
   const protocol::TwoWaySettings& t = *hello_.scene.two_way;
   logger("session")->info("session {}: two-way coupling (eqs. 17-18): eta_SPH at {} positions "
                           "blended over [{}, {}] m, relaxation width {} m, mask [{}, {}] m, "
-                          "filter width {} m",
+                          "filter width {} m, relax time {} s{}",
                           id_, hello_.scene.two_way_x.size(), hello_.scene.two_way_x.front(),
                           hello_.scene.two_way_x.back(), t.relax_width, t.mask_begin, t.mask_end,
-                          t.filter_width);
+                          t.filter_width, t.relax_time, t.relax_time > 0.0 ? "" : " (overwrite)");
   return true;
 }
 

@@ -48,6 +48,8 @@ void TwoWayCoupling::blend(waves::fnpf::FnpfModel& model) {
   b.width = s_.relax_width;
   b.mask_begin = s_.mask_begin;
   b.mask_end = s_.mask_end;
+  // Nudging: a fraction of the difference per step, the same per second whatever the step.
+  if (s_.relax_time > 0.0) b.strength = -std::expm1(-model.settings().dt / s_.relax_time);
   const double change = model.blend_surface(b, xs_, ext_);
   const double lag = model.time() - t_;
   ++stats_.blends;

@@ -6,6 +6,17 @@
 //
 //   eta <- (1 - f_rel) eta_FNPF + f_rel eta_SPH,   f_rel = ((x - x0) / B)^3.5       (17), (18)
 //
+// Nudging. With relax_time tau > 0 each FNPF step of dt takes only a = 1 - exp(-dt / tau) of
+// that change, eta <- eta + a f_rel (eta_SPH - eta); tau = 0 is the paper's overwrite (a = 1).
+// Overwriting every step pins eta where phi_s stays the model's own: the model's wave, which
+// crosses the mask unhindered (there is no body in the FNPF model), meets a surface pinned to
+// the body's reduced wave past the mask's ramp, and the mismatch grows at the grid scale there.
+// The heaving box with a damper broke the model at t = 14.8 s that way (GMRES up to 81
+// iterations against 9 one-way, replaying its recorded eta_SPH); tau = 0.05 s (a = 0.2 at dt =
+// 0.012 s) runs it with 9, carries the same reduced wave on (0.055 against 0.054 m at x = 6.5
+// m) and follows eta_SPH closer (RMS 4.2 against 5.4 mm), the model's own propagation doing
+// between blends what the lagged sample cannot (docs/validation/two_way_and_full_flume.md).
+//
 // over [two_way_x.front(), two_way_x.back()], f_rel rising over the first B metres and falling
 // over the last B (FnpfModel::blend_surface), and nothing in the mask around the structure
 // (where the SPH surface is not a wave: the body's own faces, splashes), which f_rel approaches

@@ -517,7 +517,7 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
     }
     if (k.has("two_way")) {
       const JsonFields t(k.object("two_way"), k.path("two_way"));
-      t.only({"spacing", "x_begin", "x_end", "relax_width", "mask", "filter_width"});
+      t.only({"spacing", "x_begin", "x_end", "relax_width", "mask", "filter_width", "relax_time"});
       TwoWayCase w;
       w.spacing = positive_or(t, "spacing", 0.0);
       // A gauge closer to a threshold than 2 h (4 dp) misses fluid in its kernel and reads low
@@ -538,6 +538,10 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       w.settings.filter_width = t.number_or("filter_width", 0.0);
       if (!(w.settings.filter_width >= 0.0) || !std::isfinite(w.settings.filter_width)) {
         t.fail("filter_width", "expected a number >= 0 [m]");
+      }
+      w.settings.relax_time = t.number_or("relax_time", w.settings.relax_time);
+      if (!(w.settings.relax_time >= 0.0) || !std::isfinite(w.settings.relax_time)) {
+        t.fail("relax_time", "expected a number >= 0 [s] (0: overwrite, eq. 17)");
       }
       if (t.has("mask")) {
         const std::vector<double> m = t.numbers("mask", 2);

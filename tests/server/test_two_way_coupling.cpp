@@ -1,10 +1,13 @@
 // Two-way coupling (server/two_way_coupling.hpp, paper eqs. 17-18) on the bundled FNPF model:
 // the blend's shape (relaxation ends, mask, untouched outside), the moving-average filter, NaN
-// samples, and a session that refuses two-way without the fnpf source and blends with it.
+// samples, nudging (relax_time), a session that refuses two-way without the fnpf source and
+// blends with it, and a body's reduced wave carried on past a mask without breaking the model.
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <random>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -36,7 +39,7 @@ TEST(TwoWayCoupling, BlendFollowsEquations17And18AndLeavesTheMaskAlone) {
   auto& fnpf = dynamic_cast<waves::fnpf::FnpfSource&>(*src);
   src->advance_to(0.0);
   const std::vector<double> x = positions(0.0, 2.4, 0.05);
-  TwoWayCoupling tw({0.5, 1.0, 1.4, 0.0}, x);
+  TwoWayCoupling tw({0.5, 1.0, 1.4, 0.0, 0.0}, x);  // relax_time 0: overwrite, eq. (17)
   tw.sample(0.0, std::vector<double>(x.size(), 0.01));
   tw.blend(fnpf.model());
   const auto& grid = fnpf.model().grid();
@@ -63,7 +66,7 @@ TEST(TwoWayCoupling, MovingAverageTakesOutSampleNoiseAndNaNsAreDropped) {
   std::vector<double> eta(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) eta[i] = 0.01 + (i % 2 ? 0.003 : -0.003);
   eta[20] = std::numeric_limits<double>::quiet_NaN();  // no water found at x = 1.0 m
-  TwoWayCoupling tw({0.5, 0.0, 0.0, 0.101}, x);  // window: the sample and one on each side
+  TwoWayCoupling tw({0.5, 0.0, 0.0, 0.101, 0.0}, x);  // window: the sample and one on each side
   tw.sample(0.0, eta);
   tw.blend(fnpf.model());
   const auto& grid = fnpf.model().grid();
@@ -83,10 +86,69 @@ TEST(TwoWayCoupling, MovingAverageTakesOutSampleNoiseAndNaNsAreDropped) {
   EXPECT_EQ(none.stats().skipped, 1u);
 }
 
+TEST(TwoWayCoupling, NudgingTakesOneMinusExpOfMinusDtOverTauOfTheDifferencePerStep) {
+  auto src = waves::make_source(still_fnpf(), 0.4, 9.81);
+  auto& fnpf = dynamic_cast<waves::fnpf::FnpfSource&>(*src);
+  src->advance_to(0.0);
+  const std::vector<double> x = positions(0.0, 2.4, 0.05);
+  TwoWayCoupling tw({0.5, 0.0, 0.0, 0.0, 0.03}, x);
+  tw.sample(0.0, std::vector<double>(x.size(), 0.01));
+  const double a = 1.0 - std::exp(-0.012 / 0.03);  // the model's dt 0.012 s
+  tw.blend(fnpf.model());
+  const auto& grid = fnpf.model().grid();
+  for (int i = 0; i < grid.nx(); ++i) {
+    const double xi = grid.x[i], edge = std::min(xi, 2.4 - xi);
+    const double f = xi < 0.0 || xi > 2.4 ? 0.0 : edge >= 0.5 ? 1.0 : std::pow(edge / 0.5, 3.5);
+    EXPECT_NEAR(fnpf.model().eta()[i], a * f * 0.01, 1e-15) << "x = " << xi;
+  }
+  tw.blend(fnpf.model());  // the same again from there: a of what is left
+  const int at_1_2 = static_cast<int>(std::lround((1.2 - grid.x[0]) / grid.dx));  // f = 1 there
+  EXPECT_NEAR(fnpf.model().eta()[at_1_2], (1.0 - (1.0 - a) * (1.0 - a)) * 0.01, 1e-15);
+}
+
+// A body that takes energy out of the wave, as the broker sees it: eta_SPH is the model's own
+// incident wave (H = 0.1 m, T = 1.2 s, d = 0.4 m) before the body and a wave of 0.06 m behind it,
+// with 1 mm of particle noise, sampled every 0.08 m outside the mask [1.0, 2.1] m like the
+// heaving box with a damper (scripts/pto_scene.py), without the model's smoothing. Overwriting
+// (relax_time 0) breaks this model at t = 10.3 s (the surface reaches the bed at x = 2.6 m, where
+// the mask's ramp ends), as the damped box's recorded eta_SPH did at 14.8 s with smoothing;
+// nudged with the default tau = 0.05 s it runs 15 s (at most 11 GMRES iterations a solve,
+// measured; tau = 0.02 and 0.1 s alike) and carries the reduced wave past the SPH domain (0.062 m).
+TEST(TwoWayCoupling, NudgedBlendCarriesABodysReducedWaveOnWithoutBreakingTheModel) {
+  const nlohmann::json spec = {
+      {"kind", "fnpf"}, {"x0", -6.0}, {"length", 22.0}, {"dx", 0.05}, {"levels", 9}, {"dt", 0.012},
+      {"generation", {{"x_begin", -6.0}, {"x_end", -2.0}}}, {"absorption", {{"x_begin", 10.0}, {"x_end", 16.0}}},
+      {"ramp", 2.4}, {"target", {{"kind", "streamfunction"}, {"H", 0.1}, {"T", 1.2}, {"N", 32}}}};
+  auto src = waves::make_source(spec, 0.4, 9.81);
+  auto& fnpf = dynamic_cast<waves::fnpf::FnpfSource&>(*src);
+  std::vector<double> x = positions(0.16, 0.96, 0.08), behind = positions(2.16, 5.92, 0.08);
+  x.insert(x.end(), behind.begin(), behind.end());
+  protocol::TwoWaySettings s{0.5, 1.0, 2.1, 0.1};
+  ASSERT_EQ(s.relax_time, 0.05);  // the default
+  TwoWayCoupling tw(s, x);
+  tw.attach(fnpf);
+  const double omega = 2.0 * std::numbers::pi / 1.2, k = 3.15;  // L = 1.99 m at d = 0.4 m
+  std::mt19937 gen(1);
+  std::vector<double> eta(x.size()), at_6_5;
+  for (int n = 0; n < 1500; ++n) {
+    const double t = 0.01 * n, r = std::clamp((t - 2.0) / 2.4, 0.0, 1.0);  // the wave's arrival
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double noise = 0.001 * std::sqrt(12.0) * (static_cast<double>(gen()) / 4294967296.0 - 0.5);
+      eta[i] = r * (x[i] < 1.5 ? 0.05 : 0.03) * std::cos(k * x[i] - omega * t) + noise;
+    }
+    tw.sample(t, eta);
+    ASSERT_NO_THROW(src->advance_to(t + 0.01)) << "t = " << t;
+    if (t >= 10.5) at_6_5.push_back(src->eta(6.5, t + 0.01));
+  }
+  EXPECT_LE(fnpf.model().stats().max_iterations, 12);
+  const auto [lo, hi] = std::minmax_element(at_6_5.begin(), at_6_5.end());
+  EXPECT_NEAR(*hi - *lo, 0.06, 0.006);  // the reduced wave, not the model's 0.1 m
+}
+
 TEST(TwoWayCoupling, SessionRefusesItWithoutTheFnpfSourceAndBlendsWithIt) {
   protocol::Scene scene = flume();  // SPH 0 .. 2.4 m
   scene.two_way_x = positions(0.0, 2.4, 0.05);
-  scene.two_way = protocol::TwoWaySettings{0.5, 1.0, 1.4, 0.0};
+  scene.two_way = protocol::TwoWaySettings{0.5, 1.0, 1.4, 0.0, 0.0};  // overwrite: exact below
   scene.gauge_x = {0.08, 2.32, 0.6};
   {
     SessionLogic airy_session{1, SessionConfig{}};

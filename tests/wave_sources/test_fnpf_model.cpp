@@ -430,6 +430,14 @@ TEST(FnpfTwoWay, BlendsTheExternalSurfaceWithTheRelaxationFunctionAndLeavesTheMa
   for (int n = 0; n < 100; ++n) m.step();
   for (double e : m.eta()) ASSERT_LT(std::abs(e), 0.1);
   EXPECT_THROW(m.blend_surface({8.0, 12.0, 3.0, 0.0, 0.0}, xs, ext), std::invalid_argument);
+  // Nudging: a strength s takes s f of the difference; it must lie in (0, 1].
+  const std::vector<double> now(m.eta().begin(), m.eta().end());
+  for (std::size_t j = 0; j < xs.size(); ++j) ext[j] = now[static_cast<std::size_t>(std::lround((xs[j] - m.grid().x[0]) / m.grid().dx))] + 0.01;
+  m.blend_surface({8.0, 12.0, 1.0, 9.5, 10.5, 0.25}, xs, ext);
+  const int mid = static_cast<int>(std::lround((8.75 - m.grid().x[0]) / m.grid().dx));
+  EXPECT_NEAR(m.eta()[mid] - now[mid], 0.25 * 0.01 * std::pow(0.75, 3.5), 1e-12);
+  EXPECT_THROW(m.blend_surface({8.0, 12.0, 1.0, 9.5, 10.5, 0.0}, xs, ext), std::invalid_argument);
+  EXPECT_THROW(m.blend_surface({8.0, 12.0, 1.0, 9.5, 10.5, 1.5}, xs, ext), std::invalid_argument);
 }
 
 TEST(FnpfFlume, LinearShoalingOverAMildSlopeFollowsGreensLaw) {

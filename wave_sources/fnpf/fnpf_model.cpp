@@ -338,9 +338,11 @@ double FnpfModel::blend_surface(const SurfaceBlend& b, std::span<const double> x
   // into the velocity everywhere below. (Z2) makes phi_s follow the new eta within a step.
   if (x_ext.size() != eta_ext.size() || x_ext.size() < 2 || !(b.x_end > b.x_begin) ||
       !(b.width > 0.0) || 2.0 * b.width > b.x_end - b.x_begin + 1e-12 ||
+      !(b.strength > 0.0 && b.strength <= 1.0) ||
       x_ext.front() > b.x_begin + 1e-12 || x_ext.back() < b.x_end - 1e-12) {
     throw std::invalid_argument(
-        "fnpf: blend_surface needs samples covering [x_begin, x_end] and 0 < 2 B <= x_end - x_begin");
+        "fnpf: blend_surface needs samples covering [x_begin, x_end], 0 < 2 B <= x_end - x_begin "
+        "and 0 < strength <= 1");
   }
   double largest = 0.0;
   for (int i = 0; i < grid_.nx(); ++i) {
@@ -357,7 +359,7 @@ double FnpfModel::blend_surface(const SurfaceBlend& b, std::span<const double> x
         static_cast<std::ptrdiff_t>(x_ext.size()) - 1);
     const double a = (x - x_ext[j - 1]) / (x_ext[j] - x_ext[j - 1]);
     const double ext = eta_ext[j - 1] + a * (eta_ext[j] - eta_ext[j - 1]);
-    const double updated = (1.0 - f) * eta_[i] + f * ext;  // eq. (17)
+    const double updated = eta_[i] + b.strength * f * (ext - eta_[i]);  // eq. (17) at strength 1
     largest = std::max(largest, std::abs(updated - eta_[i]));
     eta_[i] = updated;
   }

@@ -93,6 +93,8 @@ struct SurfaceBlend {
   double x_begin = 0.0, x_end = 0.0;   ///< [m] region covered by the external surface
   double width = 0.0;                  ///< [m] B
   double mask_begin = 0.0, mask_end = 0.0;
+  /// Fraction of the difference taken where f_rel = 1, in (0, 1] (1: overwrite, eq. 17)
+  double strength = 1.0;
 };
 
 class FnpfModel {
