@@ -14,9 +14,17 @@ namespace wavebroker::server {
 
 namespace {
 
-constexpr double kThroughput = 1.5e6;   // particle-steps/s, 2 threads (measured 1.46-1.62 M)
+// Throughput on 2 threads [particle-steps/s], the spec's "throughput" by default: 1.46-1.62 M
+// at 28,188 particles on the machine of 2026-12-18; 0.95-1.18 M at 4,494-28,188 on that of
+// 2026-12-21 (the same kind of 2-core machine): the machine matters more than the count.
+constexpr double kThroughput = 1.5e6;
 constexpr double kStepFactor = 1.07;    // measured steps / CFL estimate at dp = 0.01 m
 constexpr int kLayers = 8, kGaugeDp = 8, kBedLayers = 4;
+// The incident wave's accuracy at the "screening" and "paper" levels (measured: K_D 0.93-1.02,
+// RMS 0.038 H at H/dp = 5; K_D 0.93 at H/dp = 10), with a margin for other waves.
+constexpr double kPromisedKd[2] = {0.90, 1.10};
+constexpr double kPromisedRms = 0.06;
+constexpr double kPromisedKdMin = 1.2;
 
 double positive(const JsonFields& f, const char* key) {
   const double v = f.number(key);
@@ -33,7 +41,7 @@ double round_to(double v, double step) { return std::round(v / step) * step; }
 
 nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
   const JsonFields f(spec, "plan");
-  f.only({"wave", "structure", "x_interest", "accuracy", "duration", "description"});
+  f.only({"wave", "structure", "x_interest", "accuracy", "duration", "throughput", "description"});
   const JsonFields w(f.object("wave"), "plan.wave");
   const bool irregular = w.has("Hs");
   w.only(irregular ? std::initializer_list<std::string_view>{"Hs", "Tp", "depth"}
@@ -156,6 +164,27 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
                                        : "one-way: nothing downstream needs the structure's effect "
                                          "(the paper's advice; two-way was not more accurate there)"}};
 
+  // What the level promises for the incident wave in the SPH domain, where it has been measured.
+  // Only where running proposals bore it out: kd >= kPromisedKdMin (K_D 0.91-1.05 at kd 1.30
+  // and 1.37; at kd 0.86 the wave fell to K_D 0.82 by WG_out, docs/validation/plan_check.md).
+  const bool promised = per <= 10.0 && k * d >= kPromisedKdMin;
+  plan["accuracy"] = {
+      {"level", accuracy},
+      {"expected", promised ? nlohmann::json{{"K_D", {kPromisedKd[0], kPromisedKd[1]}},
+                                             {"eta_rms_over_H", kPromisedRms}}
+                            : nlohmann::json(nullptr)},
+      {"why", promised
+                  ? "the incident wave at the SPH gauges: K_D (wave height over the target's) and "
+                    "the RMS eta error over H; measured 0.93-1.02 and 0.038 H at H/dp = 5 (flume "
+                    "sweep), K_D 0.93 at H/dp = 10 (docs/validation/open_boundaries.md); running "
+                    "proposals: K_D 0.91-1.05, RMS 0.028-0.043 H at kd 1.30 and 1.37 "
+                    "(docs/validation/plan_check.md). A structure's motions are not promised (the "
+                    "paper's box: heave RMS 0.021 m at H/5, 0.011 m at H/10)"
+                  : per > 10.0 ? "not measured at this level: nothing promised"
+                               : "nothing promised below kd = 1.2: the proposal for kd = 0.86 (H = "
+                                 "0.2 m, T = 2 s, d = 0.6 m) lost 18 % of the wave height by WG_out "
+                                 "(K_D 0.82, RMS 0.064 H; docs/validation/plan_check.md)"}};
+
   // Cost.
   const double duration = f.number_or("duration", 20.0 * T);
   if (!(duration > 0.0) || !std::isfinite(duration)) f.fail("duration", "expected a positive number [s]");
@@ -166,15 +195,22 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
   const double particles = fluid + bed + buffers + body;
   const double c0 = 20.0 * std::sqrt(g * d);
   const double steps = kStepFactor / (0.2 * h / c0);
-  const double s_per_s = particles * steps / kThroughput;
+  const double throughput = f.number_or("throughput", kThroughput);
+  if (!(throughput > 0.0) || !std::isfinite(throughput)) {
+    f.fail("throughput", "expected a positive number [particle-steps/s on your machine]");
+  }
+  const double s_per_s = particles * steps / throughput;
   plan["estimate"] = {{"particles", std::lround(particles)},
                       {"fluid_particles", std::lround(fluid)},
                       {"steps_per_simulated_second", std::lround(steps)},
                       {"wall_s_per_simulated_second", s_per_s},
                       {"duration", duration},
                       {"wall_s", s_per_s * duration},
-                      {"from", "1.5 M particle-steps/s on 2 threads and 1.07 x the CFL step count "
-                               "(docs/validation/two_way_and_full_flume.md)"}};
+                      {"throughput", throughput},
+                      {"from", "the throughput (default 1.5 M particle-steps/s, measured on 2 threads "
+                               "here; 0.95-1.18 M on a slower day: give your machine's as "
+                               "\"throughput\") and 1.07 x the CFL step count "
+                               "(docs/validation/two_way_and_full_flume.md, plan_check.md)"}};
   return plan;
 }
 

@@ -23,10 +23,17 @@
 //              ending 1 L before the inlet, absorption 3 L starting 2 L after the outlet
 //   coupling   dt_c = T/120 (0.01 s at T = 1.2 s, as every run here); two-way only when the
 //              structure takes energy out of the wave ("extracts_energy"), as the paper advises
+//   accuracy   "screening" and "paper" promise K_D within 0.90-1.10 and an RMS eta error of at
+//              most 0.06 H for the incident wave at the SPH gauges for kd >= 1.2 (measured
+//              0.93-1.02 and 0.038 H at H/5; running proposals, scripts/plan_check.py: met at kd
+//              1.30 and 1.37, missed at kd 0.86 with K_D 0.82 at WG_out); elsewhere, and at "fine"
+//              (not measured), nothing
 //   estimate   particles: fluid + bed (4 layers) + buffers (2 x 8 columns) + structure cells;
 //              steps per simulated second 1.07 / (0.2 h / c0), c0 = 20 sqrt(g d), h = 2 dp
 //              (measured 10,578 at dp = 0.01 m against 9,905 from the CFL alone); throughput
-//              1.5 M particle-steps/s on 2 threads (measured 1.46-1.62 M)
+//              the spec's "throughput", by default 1.5 M particle-steps/s on 2 threads
+//              (measured 1.46-1.62 M; on another day's machine 0.95-1.18 M at 4,494-28,188
+//              particles: scripts/plan_check.py)
 //
 // Input (JSON, every key checked, unknown keys refused):
 //   {"wave": {"H", "T", "depth"} or {"Hs", "Tp", "depth"},
@@ -34,7 +41,8 @@
 //                  "extracts_energy": bool}            (optional: an empty flume)
 //    "x_interest": m (without a structure: where the waves matter; default 0),
 //    "accuracy": "screening" | "paper" | "fine"  (default "paper"),
-//    "duration": s simulated (default 20 T)}
+//    "duration": s simulated (default 20 T),
+//    "throughput": particle-steps/s of the machine that will run it (default 1.5e6)}
 
 #include <string>
 

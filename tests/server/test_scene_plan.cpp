@@ -54,6 +54,28 @@ TEST(ScenePlan, ScreeningAnEmptyFlumeAndACheaperTheoryForASmallWave) {
   EXPECT_TRUE(plan_scene(s)["coupling"]["two_way"].get<bool>());
 }
 
+TEST(ScenePlan, PromisesOnlyWhatHasBeenMeasured) {
+  // screening and paper promise the incident wave's K_D and RMS error (what
+  // scripts/plan_check.py runs and checks) where kd >= 1.2; fine has not been measured and
+  // promises nothing.
+  nlohmann::json s = nlohmann::json::parse(R"({"wave": {"H": 0.1, "T": 1.2, "depth": 0.4}})");
+  for (const char* level : {"screening", "paper"}) {
+    s["accuracy"] = level;
+    const nlohmann::json e = plan_scene(s)["accuracy"]["expected"];
+    EXPECT_EQ(e["K_D"], nlohmann::json({0.90, 1.10})) << level;
+    EXPECT_EQ(e["eta_rms_over_H"].get<double>(), 0.06) << level;
+  }
+  s["accuracy"] = "fine";
+  EXPECT_TRUE(plan_scene(s)["accuracy"]["expected"].is_null());
+  // The cost scales with the machine's throughput, given in the spec.
+  const double base = plan_scene(s)["estimate"]["wall_s"].get<double>();
+  s["throughput"] = 0.75e6;
+  EXPECT_NEAR(plan_scene(s)["estimate"]["wall_s"].get<double>(), 2.0 * base, 1e-9 * base);
+  // kd 0.86: running its proposal lost 18 % of the height by WG_out (plan_check.md)
+  s = nlohmann::json::parse(R"({"wave": {"H": 0.2, "T": 2.0, "depth": 0.6}, "accuracy": "screening"})");
+  EXPECT_TRUE(plan_scene(s)["accuracy"]["expected"].is_null());
+}
+
 TEST(ScenePlan, BadScenesNameTheKey) {
   const auto error = [](nlohmann::json j) {
     try {
