@@ -1,10 +1,17 @@
 #pragma once
 // Two-way coupling (Verbrugghe et al. 2019, section 4.3, eqs. 17-18): the SPH client's free
-// surface eta_SPH, sampled at hello.scene.two_way_x every coupling step, overwrites the bundled
+// surface eta_SPH, sampled at hello.scene.two_way_x every coupling step, is blended into the bundled
 // FNPF model's surface where the SPH domain lies, so that what the structure does to the wave
 // (a reduced, reflected or transmitted wave) travels on in the far field.
 //
 //   eta <- (1 - f_rel) eta_FNPF + f_rel eta_SPH,   f_rel = ((x - x0) / B)^3.5       (17), (18)
+//
+// over [two_way_x.front(), two_way_x.back()], f_rel rising over the first B metres and falling
+// over the last B (FnpfModel::blend_surface), and nothing in the mask around the structure
+// (where the SPH surface is not a wave: the body's own faces, splashes), which f_rel approaches
+// over B the same way ("relaxation functions ... close to the masked out zone", paper section
+// 5; without them the floating box's run broke the FNPF model at t = 7.6 s). phi_s is left
+// alone (see blend_surface).
 //
 // Nudging. With relax_time tau > 0 each FNPF step of dt takes only a = 1 - exp(-dt / tau) of
 // that change, eta <- eta + a f_rel (eta_SPH - eta); tau = 0 is the paper's overwrite (a = 1).
@@ -16,13 +23,6 @@
 // 0.012 s) runs it with 9, carries the same reduced wave on (0.055 against 0.054 m at x = 6.5
 // m) and follows eta_SPH closer (RMS 4.2 against 5.4 mm), the model's own propagation doing
 // between blends what the lagged sample cannot (docs/validation/two_way_and_full_flume.md).
-//
-// over [two_way_x.front(), two_way_x.back()], f_rel rising over the first B metres and falling
-// over the last B (FnpfModel::blend_surface), and nothing in the mask around the structure
-// (where the SPH surface is not a wave: the body's own faces, splashes), which f_rel approaches
-// over B the same way ("relaxation functions ... close to the masked out zone", paper section
-// 5; without them the floating box's run broke the FNPF model at t = 7.6 s). phi_s is left
-// alone (see blend_surface).
 //
 // When. Once before each FNPF step (FnpfSource::set_before_step), from the newest SPH sample.
 // That sample is older than the model: the source runs at least 1.5 of its steps ahead of the
