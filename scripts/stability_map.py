@@ -4,9 +4,11 @@ waves in d = 0.4 m over relative depth kd (shallow to deep) and steepness H/H_ma
 breaking), for Stokes 3rd, Stokes 5th, the stream function (N = 32, the exact steady wave and the
 reference) and the bundled FNPF model.
 
-Usage: /usr/bin/python3 scripts/stability_map.py OUT_DIR [--report-only]
+Usage: /usr/bin/python3 scripts/stability_map.py OUT_DIR [--sph | --sph-only] [--report-only]
 Writes docs/stability_map.png and docs/stability_map.md (the table behind it); OUT_DIR keeps each
-point's sampled CSV. About 5 minutes on 2 cores.
+point's sampled CSV. About 5 minutes on 2 cores; --sph adds the coupled SPH runs (below, about
+10-20 minutes more; --sph-only: those alone, the sources' results read from OUT_DIR). --report-only
+redraws both parts from OUT_DIR's results; finished SPH runs are kept and not run again.
 
 Per point and source:
   analytic   eta(t) at x = 0 over one period (`wavebroker sample`), against the stream function:
@@ -18,7 +20,13 @@ Per point and source:
   state      ok: e <= 0.02; degrades: 0.02 < e <= 0.10; fails: e > 0.10, a non-finite value, or
              the source stops with an error (the FNPF model breaking or stalling); refused: the
              broker refuses the spec (breaking limits); with the broker's validity advice noted.
-Not in this map yet: the coupled SPH domain at each point.
+  coupled    (--sph, at kd 0.8, 1.3, 2.0 and H/H_max 0.6, 0.8, 0.95) what `wavebroker plan`
+  SPH        proposes at "screening" (dp = H/5, 2 L, its wave theory), run for 10 periods as
+             scripts/plan_check.py does; over the last 4: K_D at the five gauges and the RMS eta
+             error at L/2 over H against the broker's own source. ok: the plan's promise (K_D
+             0.90-1.10 everywhere, RMS <= 0.06 H); degrades: the run went through but outside
+             that (its K_D range and RMS are in the table); fails: the run stopped, a gauge read
+             no finite wave, or the fluid count changed by more than 5 %.
 """
 import json
 import math
@@ -60,6 +68,45 @@ def sample(spec, x, t0, t1, dt, out):
     return (np.array([float(r[0]) for r in rows]), np.array([float(r[1]) for r in rows])), "; ".join(warn)
 
 
+SPH_KD = [0.8, 1.3, 2.0]
+SPH_STEEP = [0.6, 0.8, 0.95]  # 0.4 and below cost 3-8x more per point (finer dp): not run yet
+
+
+def sph_runs(out, report_only):
+    """The coupled SPH part: one plan_check run per point (results in OUT_DIR/sph/NAME)."""
+    sys.path.insert(0, os.path.join(ROOT, "scripts"))
+    import plan_check as pc
+    results = []
+    for kd in SPH_KD:
+        T, L = period_for(kd), 2 * math.pi / (kd / D)
+        for s in SPH_STEEP:
+            H = s * h_max(L)
+            name = f"kd{kd}_s{s}"
+            spec = {"wave": {"H": H, "T": T, "depth": D}, "accuracy": "screening"}
+            if not report_only:
+                pc.run_scene(os.path.join(out, "sph"), name, spec)
+            path = os.path.join(out, "sph", name, "result.json")
+            if not os.path.exists(path):
+                continue
+            r = json.load(open(path))
+            m, p = r["measured"], r["plan"]
+            kds = [m["kd"][g] for g in ("WG_in", "G1", "G2", "G3", "WG_out")]
+            finished = m["t_end"] >= pc.PERIODS * T - 0.05
+            change = r.get("fluid_change", 0.0)
+            if not finished or not abs(change) <= 0.05 or not all(map(math.isfinite, kds)):
+                state = "fails"
+            elif all(0.90 <= k <= 1.10 for k in kds) and m["rms_mid"] <= 0.06:
+                state = "ok"
+            else:
+                state = "degrades"
+            note = (f"{p['theory']['kind']}, dp {p['sph']['dp']:.4g} m, {r['particles']} particles; "
+                    f"K_D {min(kds):.2f}-{max(kds):.2f}; "
+                    f"fluid {100 * change:+.1f} %" + ("" if finished else f"; stopped at t = {m['t_end']:.2f} s"))
+            results.append({"kd": kd, "steep": s, "H": H, "T": T, "source": "coupled SPH", "state": state,
+                            "e": m["rms_mid"], "note": note})
+    return results
+
+
 def classify(e):
     if e is None or not math.isfinite(e):
         return "fails"
@@ -70,9 +117,9 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     out = sys.argv[1]
-    if "--report-only" in sys.argv:  # the table and the chart again from OUT_DIR/results.json
+    if "--report-only" in sys.argv or "--sph-only" in sys.argv:  # the sources from OUT_DIR/results.json
         with open(os.path.join(out, "results.json")) as f:
-            report(json.load(f))
+            report(json.load(f) + sph_runs(out, "--report-only" in sys.argv))
         return
     os.makedirs(out, exist_ok=True)
     results = []
@@ -129,14 +176,15 @@ def main():
                 print(f"kd {kd} H/Hmax {s} {src}: {r['state']} e={r['e']}", flush=True)
     with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
-    report(results)
+    report(results + sph_runs(out, "--sph" not in sys.argv))
 
 
 def report(results):
     lines = ["# Stability map of the wave sources: the table behind docs/stability_map.png", "",
              "Regenerated by `scripts/stability_map.py OUT_DIR` (d = 0.4 m). e = RMS(η − η_streamfunction) / H; "
              "ok ≤ 0.02 < degrades ≤ 0.10 < fails; refused: the broker's breaking limits. "
-             "The coupled SPH domain is not in this map yet.", "",
+             "Coupled SPH (`--sph`): e = RMS η error at L/2 / H against the broker's source, with the "
+             "plan's promise as ok (see the script's header).", "",
              "| kd | H/H_max | H [m] | T [s] | source | state | e | note |", "|---:|---:|---:|---:|---|---|---:|---|"]
     for r in results:
         e = "–" if r["e"] is None else f"{r['e']:.4f}"
@@ -151,8 +199,9 @@ def report(results):
     import matplotlib.pyplot as plt
     import matplotlib.ticker
     colour = {"ok": "C2", "degrades": "C1", "fails": "C3", "refused": "0.6", "no reference": "0.85"}
-    fig, axes = plt.subplots(1, len(SOURCES), figsize=(4 * len(SOURCES), 3.8), sharey=True)
-    for ax, src in zip(axes, SOURCES):
+    panels = SOURCES + (["coupled SPH"] if any(r["source"] == "coupled SPH" for r in results) else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 3.8), sharey=True)
+    for ax, src in zip(axes, panels):
         for r in results:
             if r["source"] != src:
                 continue
@@ -168,7 +217,8 @@ def report(results):
     axes[0].set_ylabel("H / H_max (→ breaking)")
     handles = [plt.Line2D([], [], marker="s", ls="", color=c, label=k) for k, c in colour.items()]
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8)
-    fig.suptitle("Wave sources against the stream function (numbers: RMS η error / H); d = 0.4 m")
+    fig.suptitle("Wave sources against the stream function, and the coupled SPH domain against its "
+                 "source (numbers: RMS η error / H); d = 0.4 m")
     fig.tight_layout(rect=(0, 0.08, 1, 0.95))
     fig.savefig(os.path.join(ROOT, "docs", "stability_map.png"), dpi=110)
 

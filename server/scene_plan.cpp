@@ -24,7 +24,7 @@ constexpr int kLayers = 8, kGaugeDp = 8, kBedLayers = 4;
 // RMS 0.038 H at H/dp = 5; K_D 0.93 at H/dp = 10), with a margin for other waves.
 constexpr double kPromisedKd[2] = {0.90, 1.10};
 constexpr double kPromisedRms = 0.06;
-constexpr double kPromisedKdMin = 1.2;
+constexpr double kPromisedKdMin = 1.2, kPromisedSteepMax = 0.45;
 
 double positive(const JsonFields& f, const char* key) {
   const double v = f.number(key);
@@ -165,9 +165,11 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
                                          "(the paper's advice; two-way was not more accurate there)"}};
 
   // What the level promises for the incident wave in the SPH domain, where it has been measured.
-  // Only where running proposals bore it out: kd >= kPromisedKdMin (K_D 0.91-1.05 at kd 1.30
-  // and 1.37; at kd 0.86 the wave fell to K_D 0.82 by WG_out, docs/validation/plan_check.md).
-  const bool promised = per <= 10.0 && k * d >= kPromisedKdMin;
+  // Only where running proposals bore it out: kd >= kPromisedKdMin and H/H_max <=
+  // kPromisedSteepMax (K_D 0.91-1.05 at kd 1.30 and 1.37, H/H_max 0.37-0.44; at kd 0.86 the
+  // wave fell to K_D 0.82 by WG_out, at H/H_max 0.6 to 0.80-0.87: plan_check.md, stability_map.md).
+  const double steep = H / waves::highest_wave(L, d);
+  const bool promised = per <= 10.0 && k * d >= kPromisedKdMin && steep <= kPromisedSteepMax;
   plan["accuracy"] = {
       {"level", accuracy},
       {"expected", promised ? nlohmann::json{{"K_D", {kPromisedKd[0], kPromisedKd[1]}},
@@ -181,9 +183,13 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
                     "(docs/validation/plan_check.md). A structure's motions are not promised (the "
                     "paper's box: heave RMS 0.021 m at H/5, 0.011 m at H/10)"
                   : per > 10.0 ? "not measured at this level: nothing promised"
-                               : "nothing promised below kd = 1.2: the proposal for kd = 0.86 (H = "
-                                 "0.2 m, T = 2 s, d = 0.6 m) lost 18 % of the wave height by WG_out "
-                                 "(K_D 0.82, RMS 0.064 H; docs/validation/plan_check.md)"}};
+                  : k * d < kPromisedKdMin
+                      ? "nothing promised below kd = 1.2: the proposal for kd = 0.86 (H = 0.2 m, T = "
+                        "2 s, d = 0.6 m) lost 18 % of the wave height by WG_out (K_D 0.82, RMS "
+                        "0.064 H; docs/validation/plan_check.md)"
+                      : "nothing promised above H/H_max = 0.45: the proposals at H/H_max 0.6 kept "
+                        "K_D 0.80-0.87 at worst (RMS 0.047-0.070 H), steeper ones 0.57-0.74 "
+                        "(docs/stability_map.md)"}};
 
   // Cost.
   const double duration = f.number_or("duration", 20.0 * T);

@@ -24,10 +24,11 @@
 //   coupling   dt_c = T/120 (0.01 s at T = 1.2 s, as every run here); two-way only when the
 //              structure takes energy out of the wave ("extracts_energy"), as the paper advises
 //   accuracy   "screening" and "paper" promise K_D within 0.90-1.10 and an RMS eta error of at
-//              most 0.06 H for the incident wave at the SPH gauges for kd >= 1.2 (measured
-//              0.93-1.02 and 0.038 H at H/5; running proposals, scripts/plan_check.py: met at kd
-//              1.30 and 1.37, missed at kd 0.86 with K_D 0.82 at WG_out); elsewhere, and at "fine"
-//              (not measured), nothing
+//              most 0.06 H for the incident wave at the SPH gauges for kd >= 1.2 and H/H_max <=
+//              0.45 (measured 0.93-1.02 and 0.038 H at H/5; running proposals,
+//              scripts/plan_check.py: met at kd 1.30 and 1.37, missed at kd 0.86 with K_D 0.82 at
+//              WG_out; scripts/stability_map.py --sph: K_D down to 0.80-0.87 at H/H_max 0.6);
+//              elsewhere, and at "fine" (not measured), nothing
 //   estimate   particles: fluid + bed (4 layers) + buffers (2 x 8 columns) + structure cells;
 //              steps per simulated second 1.07 / (0.2 h / c0), c0 = 20 sqrt(g d), h = 2 dp
 //              (measured 10,578 at dp = 0.01 m against 9,905 from the CFL alone); throughput

@@ -74,6 +74,9 @@ TEST(ScenePlan, PromisesOnlyWhatHasBeenMeasured) {
   // kd 0.86: running its proposal lost 18 % of the height by WG_out (plan_check.md)
   s = nlohmann::json::parse(R"({"wave": {"H": 0.2, "T": 2.0, "depth": 0.6}, "accuracy": "screening"})");
   EXPECT_TRUE(plan_scene(s)["accuracy"]["expected"].is_null());
+  // H/H_max 0.6 at kd 1.3: K_D fell to 0.87 (stability_map.md)
+  s = nlohmann::json::parse(R"({"wave": {"H": 0.1348, "T": 1.199, "depth": 0.4}, "accuracy": "screening"})");
+  EXPECT_TRUE(plan_scene(s)["accuracy"]["expected"].is_null());
 }
 
 TEST(ScenePlan, BadScenesNameTheKey) {
