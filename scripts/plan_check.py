@@ -23,6 +23,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 from flume_sweep import heights  # noqa: E402
+from run_selection import selected  # noqa: E402
 
 BUILD = os.environ.get("WAVEBROKER_BUILD", os.path.join(ROOT, "build"))
 SCENES = [
@@ -155,12 +156,11 @@ def report(out):
 
 
 def main():
+    todo = selected([name for name, _ in SCENES])
     out = sys.argv[1]
-    only = sys.argv[sys.argv.index("--only") + 1].split(",") if "--only" in sys.argv else None
-    if "--report-only" not in sys.argv:
-        for name, spec in SCENES:
-            if not only or name in only:
-                run_scene(out, name, spec)
+    for name, spec in SCENES:
+        if name in todo:
+            run_scene(out, name, spec)
     report(out)
 
 

@@ -23,6 +23,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import speed_vs_accuracy as sva  # noqa: E402
+from run_selection import selected  # noqa: E402
 
 RUNS = [("pto_one_way", "box_fnpf_one_way_dp0.02"), ("pto_two_way", "box_fnpf_two_way_nudged_dp0.02"),
         ("pto_two_way_overwrite", "box_fnpf_two_way_dp0.02"),
@@ -84,12 +85,10 @@ def report(out):
 
 
 def main():
+    todo = selected([name for name, _ in RUNS])
     out = sys.argv[1]
-    only = sys.argv[sys.argv.index("--only") + 1].split(",") if "--only" in sys.argv else None
-    if "--report-only" not in sys.argv:
-        for name, base in RUNS:
-            if only and name not in only:
-                continue
+    for name, base in RUNS:
+        if name in todo:
             d = os.path.join(out, name)
             os.makedirs(d, exist_ok=True)
             case = os.path.join(d, "case.json")

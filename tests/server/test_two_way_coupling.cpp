@@ -140,9 +140,10 @@ TEST(TwoWayCoupling, NudgedBlendCarriesABodysReducedWaveOnWithoutBreakingTheMode
     ASSERT_NO_THROW(src->advance_to(t + 0.01)) << "t = " << t;
     if (t >= 10.5) at_6_5.push_back(src->eta(6.5, t + 0.01));
   }
-  EXPECT_LE(fnpf.model().stats().max_iterations, 12);
+  EXPECT_LE(fnpf.model().stats().max_iterations, 12);  // measured 11; overwriting stalls at 200
   const auto [lo, hi] = std::minmax_element(at_6_5.begin(), at_6_5.end());
-  EXPECT_NEAR(*hi - *lo, 0.06, 0.006);  // the reduced wave, not the model's 0.1 m
+  // The imposed 0.06 m within 10 % (measured 0.062 m), far from the model's own 0.1 m.
+  EXPECT_NEAR(*hi - *lo, 0.06, 0.006);
 }
 
 TEST(TwoWayCoupling, SessionRefusesItWithoutTheFnpfSourceAndBlendsWithIt) {
