@@ -13,6 +13,10 @@
            reflection (three gauges, Mansard & Funke) with active absorption.
   long_mdbc  as long with the bed's wall correction.
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
+  *_noshift  speed, fine, long without particle shifting (the example's physics before
+           2026-12-21), the baselines of the shifting report.
+  coarse, coarse_noshift  dp = 0.04 m, 4 m, 30 periods, 1 thread, with and without shifting:
+           the particle spacing (nearest neighbour, particles per dp^2) from the VTK snapshots.
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
            the piston gain of server/active_absorption.hpp), with the reflection gauges:
@@ -22,11 +26,13 @@
 
 Usage: /usr/bin/python3 scripts/flume_validation.py OUT_DIR MODE [MODE ...]
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report docs/validation/flume_long
+       /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-shifting docs/validation/flume_shifting
 FLUME_THREADS=N overrides a mode's thread count. Each mode leaves OUT_DIR/<name>/ (case, logs,
 gauges.csv, diagnostics.csv, broker.h5) and
 OUT_DIR/<name>.json (wall time, exit code); --report reads what is there and writes the tables.
 """
 import csv
+import glob
 import json
 import math
 import os
@@ -49,6 +55,16 @@ VISC = {"visc_a0.01": (0.01, 20, "shallow_water", True),
 
 
 def variant(mode):
+    if mode.endswith("_noshift"):  # the same run without particle shifting
+        v, threads = variant(mode[:-len("_noshift")])
+        v["name"] = mode
+        v["case"]["name"] = mode
+        v["case"]["physics"]["shifting"] = 0
+        return v, threads
+    if mode == "coarse":
+        v = fs.variant(mode, dp=0.04, length=4.0, periods=30)
+        v["case"]["output"].update(vtk_every=2.0, diagnostics_every=0.05)
+        return v, 1
     if mode == "speed":
         v = fs.variant("speed", dp=0.01, length=5.0, periods=1)
         v["case"]["time"]["t_end"] = 0.5
@@ -122,6 +138,8 @@ def main():
     out_dir = sys.argv[1]
     if len(sys.argv) > 3 and sys.argv[2] == "--report":
         return report(out_dir, sys.argv[3])
+    if len(sys.argv) > 3 and sys.argv[2] == "--report-shifting":
+        return report_shifting(out_dir, sys.argv[3])
     for mode in sys.argv[2:]:
         v, threads = variant(mode)
         threads = int(os.environ.get("FLUME_THREADS", threads))  # e.g. 1 to run two modes side by side
@@ -382,6 +400,122 @@ def report(out_dir, docs):
     parts += ["", "## 30 periods with the bed's wall correction (mDBC)", ""]
     parts += long_section(out_dir, "long_mdbc")
     parts += ["", "## Reflection with and without active absorption", ""] + reflection_section(out_dir)
+    text = "\n".join(parts) + "\n"
+    with open(docs + ".md", "w") as f:
+        f.write(text)
+    print(text)
+
+
+def read_vtu(path):
+    """Time and point arrays of one of the client's VTK files (raw appended data, UInt64 sizes)."""
+    blob = open(path, "rb").read()
+    head = blob[:blob.index(b"<AppendedData")].decode()
+    start = blob.index(b"_", blob.index(b"<AppendedData")) + 1
+    types = {"Float64": "<f8", "UInt8": "u1", "Int64": "<i8"}
+    out = {}
+    for m in re.finditer(r'<DataArray type="(\w+)" Name="(\w+)" NumberOfComponents="(\d+)" '
+                         r'format="appended" offset="(\d+)"', head):
+        typ, name, nc, off = m.group(1), m.group(2), int(m.group(3)), int(m.group(4))
+        n = int.from_bytes(blob[start + off:start + off + 8], "little")
+        a = np.frombuffer(blob[start + off + 8:start + off + 8 + n], dtype=types[typ])
+        out[name] = a.reshape(-1, nc) if nc > 1 else a
+    t = float(re.search(r'Name="TimeValue"[^>]*>([^<]+)<', head).group(1))
+    return t, out
+
+
+def spacing_rows(run_dir, dp, every=4.0):
+    """Per snapshot: fluid count, particles per dp^2 in mid-domain (x 0.5-3.5 m, z < 0.28 m),
+    mean and least nearest-neighbour distance of the fluid there [dp], and their density."""
+    from scipy.spatial import cKDTree
+    rows = []
+    for path in sorted(glob.glob(os.path.join(run_dir, "particles_*.vtu"))):
+        t, a = read_vtu(path)
+        if rows and t < rows[-1][0] + every - 1e-6:
+            continue
+        xz = a["Points"][:, [0, 2]]
+        fluid = xz[a["kind"] == 0]
+        mid = (fluid[:, 0] > 0.5) & (fluid[:, 0] < 3.5) & (fluid[:, 1] < 0.28)
+        d, _ = cKDTree(fluid).query(fluid[mid], k=2)
+        rho = a["density"][a["kind"] == 0][mid]
+        rows.append((t, len(fluid), mid.sum() * dp * dp / (3.0 * 0.28), d[:, 1].mean() / dp,
+                     d[:, 1].min() / dp, rho.mean()))
+    return rows
+
+
+def shifting_row(out_dir, name):
+    """One line of the shifting table: fluid count, drift, K_D, RMS, K_R, wall time."""
+    d = os.path.join(out_dir, name)
+    if not os.path.exists(os.path.join(d, "gauges.csv")):
+        return None
+    diag = rows_of(os.path.join(d, "diagnostics.csv"))
+    g = rows_of(os.path.join(d, "gauges.csv"))
+    fluid, t = column(diag, "fluid"), column(diag, "t")
+    late = [k for k in range(len(t)) if t[k] >= 10.0] or list(range(len(t)))
+    dev = [100 * (fluid[k] / fluid[0] - 1) for k in late]
+    worst = 0.0
+    for w in windows(g, 4 * T, T):
+        for g_name in ["WG_in", "G1", "G2", "G3", "WG_out"]:
+            e = [float(r["eta_" + g_name]) - float(r["target_" + g_name]) for r in w]
+            e = [x for x in e if not math.isnan(x)]
+            if e:
+                worst = max(worst, abs(1e3 * sum(e) / len(e)))
+    m = fs.metrics(os.path.join(d, "gauges.csv"), None)
+    k_r = ""
+    if "eta_G4" in g[0]:
+        k_r = ", ".join(f"{100 * r['eta'][2]:.1f}" for r in reflection(g, 7.2, source_wavelength(d)))
+    done = done_line(d)
+    return (f"| {name} | {float(diag[-1]['t']):.1f} | {done.get('wall', float('nan')):.0f} | "
+            f"{min(dev):+.2f} … {max(dev):+.2f} | {dev[-1]:+.2f} | {worst:.1f} | " +
+            " | ".join(f"{m['kd'][x]:.3f}" for x in ["WG_in", "G1", "G2", "G3", "WG_out"]) +
+            f" | {m['rms_mid']:.3f} | {k_r or '-'} |")
+
+
+def report_shifting(out_dir, docs):
+    """With and without particle shifting: fluid count, drift, K_D, reflection, spacing, cost."""
+    parts = ["# Coupled empty flume with and without particle shifting", "",
+             "Generated by `scripts/flume_validation.py OUT --report-shifting` from the modes "
+             "coarse, long, fine, speed and their `_noshift` twins (the example's physics, "
+             "examples/flume_2d/case.json: α = 0.005, plain DBC bed, Fourtakas δ-SPH; shifting "
+             "A = 2 with free-surface threshold ∇·r ≥ 1.95); discussion in "
+             "docs/validation/open_boundaries.md.", "",
+             "Fluid: the fluid particle count against the start, over t ≥ 10 s (range) and at the "
+             "end; drift: the largest |period mean of η − target| at any gauge [mm]; K_D and RMS "
+             "η error at L/2 over the last 4 periods; K_R [%]: Mansard & Funke three-gauge "
+             "reflection in consecutive 4-period windows from t = 7.2 s (long runs only).", "",
+             "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
+             "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R per window [%] |",
+             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for name in ("coarse_noshift", "coarse", "long_noshift", "long", "fine_noshift", "fine"):
+        row = shifting_row(out_dir, name)
+        parts.append(row if row else f"| {name} | not run | | | | | | | | | | | |")
+    parts += ["", "## Particle spacing at dp = 0.04 m (VTK snapshots every 4 s)", "",
+              "Mid-domain fluid (x = 0.5-3.5 m, z < 0.28 m): particles per dp², mean and least "
+              "nearest-neighbour distance in dp, mean (continuity) density.", "",
+              "| run | t [s] | fluid | per dp² | mean nn [dp] | least nn [dp] | ρ [kg/m³] |",
+              "|---|---:|---:|---:|---:|---:|---:|"]
+    for name in ("coarse_noshift", "coarse"):
+        d = os.path.join(out_dir, name)
+        if not glob.glob(os.path.join(d, "particles_*.vtu")):
+            parts.append(f"| {name} | not run | | | | | |")
+            continue
+        for r in spacing_rows(d, 0.04):
+            parts.append(f"| {name} | {r[0]:.0f} | {r[1]} | {r[2]:.3f} | {r[3]:.3f} | {r[4]:.3f} | {r[5]:.1f} |")
+    parts += ["", "## Cost (speed mode: dp = 0.01 m, 5 m, 0.5 s, 2 threads, run alone)", "",
+              "| run | particles | steps | wall [s] | wall per simulated second [s] |",
+              "|---|---:|---:|---:|---:|"]
+    per_s = {}
+    for name in ("speed_noshift", "speed"):
+        dd = done_line(os.path.join(out_dir, name)) if os.path.exists(os.path.join(out_dir, name, "client.log")) else {}
+        if "wall" not in dd:
+            parts.append(f"| {name} | not run | | | |")
+            continue
+        per_s[name] = dd["wall"] / dd["t"]
+        parts.append(f"| {name} | {dd['fluid'] + dd['walls'] + dd.get('buffer', 0)} | {dd['steps']} | "
+                     f"{dd['wall']:.1f} | {per_s[name]:.0f} |")
+    if len(per_s) == 2:
+        parts += ["", f"Shifting costs {100 * (per_s['speed'] / per_s['speed_noshift'] - 1):+.1f} % "
+                  f"wall time; DualSPHysics' 349 s per simulated second (issue: 391 s) is "
+                  f"{349 / per_s['speed']:.2f}x ({391 / per_s['speed']:.2f}x) ours with shifting."]
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)

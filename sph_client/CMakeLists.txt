@@ -14,6 +14,7 @@ add_library(wb_sph_client STATIC
   sph/wall_correction.cpp
   sph/rigid_body.cpp
   sph/damping_zone.cpp
+  sph/particle_shifting.cpp
   sph/solver.cpp
   sph/gauges.cpp
   sph/boundary_values.cpp

@@ -20,7 +20,8 @@ target_compile_definitions(test_wave_sources PRIVATE
   WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data" WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 wb_test(test_sph sph/test_kernel_eos.cpp sph/test_cell_list.cpp sph/test_interaction.cpp
   sph/test_integrators.cpp sph/test_hydrostatic_tank.cpp sph/test_wall_correction.cpp
-  sph/test_open_boundary.cpp sph/test_rigid_body.cpp sph/test_damping_zone.cpp)
+  sph/test_open_boundary.cpp sph/test_rigid_body.cpp sph/test_damping_zone.cpp
+  sph/test_particle_shifting.cpp)
 wb_test(test_sph_case sph_case/test_geometry.cpp sph_case/test_case_file.cpp
   sph_case/test_outputs.cpp sph_case/test_case_run.cpp sph_case/test_floating_bodies.cpp)
 target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")

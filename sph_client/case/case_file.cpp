@@ -337,7 +337,8 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
     p.only({"rho0", "gamma", "g", "c0", "coefsound", "h_swl", "expected_velocity",
             "viscosity_alpha", "visco_bound_factor", "viscosity_sound_speed", "delta_sph",
             "delta_sph_form", "delta_sph_near_boundary", "wall_correction",
-            "clamp_wall_density", "max_density_deviation"});
+            "clamp_wall_density", "max_density_deviation", "shifting",
+            "shifting_free_surface"});
     prm.eos.rho0 = positive_or(p, "rho0", 1000.0);
     prm.eos.gamma = positive_or(p, "gamma", 7.0);
     gravity = positive_or(p, "g", 9.81);
@@ -379,6 +380,8 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       c.solver.clamp_wall_density = p.any("clamp_wall_density").get<bool>();
     }
     c.solver.max_density_deviation = positive_or(p, "max_density_deviation", 0.5);
+    c.solver.shifting.coefficient = non_negative_or(p, "shifting", 0.0);
+    c.solver.shifting.free_surface_threshold = non_negative_or(p, "shifting_free_surface", 0.0);
   }
   prm.gravity = Vec<2>(0.0, -gravity);
   prm.eos.c0 = c0 > 0.0 ? c0 : speed_of_sound(coefsound, gravity, c.h_swl);

@@ -109,7 +109,7 @@ template <int D>
 std::size_t InteractionWorkspace<D>::memory_bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t n = b(vel) + b(rho) + b(p_rho2) + b(mass) + b(volume) + b(c) + b(fluid) + b(acc) +
-                  b(drho) + b(ddt) + b(near_boundary);
+                  b(drho) + b(ddt) + b(near_boundary) + b(grad_c) + b(div_r);
   for (const auto& bl : blocks) n += b(bl);
   return n;
 }
@@ -148,7 +148,7 @@ struct PairConstants {
 // The pairs of every block of every colour, run by the threads of the enclosing parallel region
 // (orphaned `omp for`; its implicit barrier separates the colours). Returns the largest
 // |v_ab . r_ab| / (r_ab^2 + eta^2) of the pairs this thread evaluated (0 if none).
-template <int D, bool kMeanC, Ddt kDdt>
+template <int D, bool kMeanC, Ddt kDdt, bool kConc>
 double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
                  const HydrostaticSeries& hs, InteractionWorkspace<D>& ws) {
   using Index = typename CellList<D>::Index;
@@ -164,6 +164,8 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
   double* const drho = ws.drho.data();
   double* const ddt = ws.ddt.data();
   std::uint8_t* const nearb = ws.near_boundary.data();
+  Vec<D>* const gradc = ws.grad_c.data();
+  double* const divr = ws.div_r.data();
 
   double max_visc = 0.0;
   for (int colour = 0; colour < CellList<D>::kColours; ++colour) {
@@ -182,6 +184,8 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
           const double c_a = kMeanC ? cs[a] : 0.0;
           Vec<D> acc_a = Vec<D>::Zero();
           double drho_a = 0.0, ddt_a = 0.0, mv = max_visc;
+          Vec<D> gradc_a = Vec<D>::Zero();
+          double divr_a = 0.0;
           bool near_a = false;
 
           auto pair = [&](Index b) {
@@ -199,6 +203,13 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
             const double dv = F * vr;  // v_ab . nabla_a W_ab = v_ba . nabla_b W_ba
             drho_a += m[b] * dv;       // eq. (7), for a and for b
             drho[b] += m_a * dv;
+            if constexpr (kConc) {     // grad C and div r (particle_shifting.hpp)
+              gradc_a += (V[b] * F) * rab;
+              gradc[b] -= (V_a * F) * rab;
+              const double fr2 = F * r2;  // r_ba . nabla_a W_ab = -F r^2 = r_ab . nabla_b W_ba
+              divr_a -= V[b] * fr2;
+              divr[b] -= V_a * fr2;
+            }
             // eq. (6): Pi_ab > 0 only for approaching pairs (vis < 0)
             const double visc = (fa && fb) ? k.visc_ff : k.visc_fb;
             const double c_ab = kMeanC ? c_a + cs[b] : 1.0;
@@ -245,6 +256,10 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
           acc[a] += acc_a;
           drho[a] += drho_a;
           ddt[a] += ddt_a;
+          if constexpr (kConc) {
+            gradc[a] += gradc_a;
+            divr[a] += divr_a;
+          }
           if (near_a) nearb[a] = 1;
           max_visc = mv;
         }
@@ -254,18 +269,31 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
   return max_visc;
 }
 
-template <int D, bool kMeanC>
+template <int D, bool kMeanC, bool kConc>
 double pair_pass_ddt(Ddt mode, const CellList<D>& cells, const PairConstants<D>& k,
                      const HydrostaticSeries& hs, InteractionWorkspace<D>& ws) {
   switch (mode) {
-    case Ddt::none: return pair_pass<D, kMeanC, Ddt::none>(cells, k, hs, ws);
+    case Ddt::none: return pair_pass<D, kMeanC, Ddt::none, kConc>(cells, k, hs, ws);
     case Ddt::molteni_colagrossi:
-      return pair_pass<D, kMeanC, Ddt::molteni_colagrossi>(cells, k, hs, ws);
-    case Ddt::fourtakas8: return pair_pass<D, kMeanC, Ddt::fourtakas8>(cells, k, hs, ws);
-    case Ddt::fourtakas16: return pair_pass<D, kMeanC, Ddt::fourtakas16>(cells, k, hs, ws);
-    case Ddt::fourtakas_pow: return pair_pass<D, kMeanC, Ddt::fourtakas_pow>(cells, k, hs, ws);
+      return pair_pass<D, kMeanC, Ddt::molteni_colagrossi, kConc>(cells, k, hs, ws);
+    case Ddt::fourtakas8: return pair_pass<D, kMeanC, Ddt::fourtakas8, kConc>(cells, k, hs, ws);
+    case Ddt::fourtakas16: return pair_pass<D, kMeanC, Ddt::fourtakas16, kConc>(cells, k, hs, ws);
+    case Ddt::fourtakas_pow:
+      return pair_pass<D, kMeanC, Ddt::fourtakas_pow, kConc>(cells, k, hs, ws);
   }
   return 0.0;
+}
+
+template <int D>
+double pair_pass_all(bool mean_c, bool conc, Ddt mode, const CellList<D>& cells,
+                     const PairConstants<D>& k, const HydrostaticSeries& hs,
+                     InteractionWorkspace<D>& ws) {
+  if (conc) {
+    return mean_c ? pair_pass_ddt<D, true, true>(mode, cells, k, hs, ws)
+                  : pair_pass_ddt<D, false, true>(mode, cells, k, hs, ws);
+  }
+  return mean_c ? pair_pass_ddt<D, true, false>(mode, cells, k, hs, ws)
+                : pair_pass_ddt<D, false, false>(mode, cells, k, hs, ws);
 }
 
 }  // namespace
@@ -296,6 +324,11 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
   ws.drho.resize(n);
   ws.ddt.resize(n);
   ws.near_boundary.resize(n);
+  const bool conc = prm.concentration;
+  ws.grad_c.resize(conc ? n : 0);
+  ws.div_r.resize(conc ? n : 0);
+  out.grad_c.resize(conc ? n : 0);
+  out.div_r.resize(conc ? n : 0);
   out.acc.resize(n);  // every entry is written below
   out.drho.resize(n);
   for (int colour = 0; colour < CellList<D>::kColours; ++colour) {
@@ -351,14 +384,21 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
       ws.drho[s] = 0.0;
       ws.ddt[s] = 0.0;
       ws.near_boundary[s] = 0;
+      if (conc) {
+        ws.grad_c[s].setZero();
+        ws.div_r[s] = 0.0;
+      }
     }
     // The pairs (the barrier at the end of the loop above: all fields are in place).
-    max_visc = mean_c ? pair_pass_ddt<D, true>(mode, cells, k, hs, ws)
-                      : pair_pass_ddt<D, false>(mode, cells, k, hs, ws);
+    max_visc = pair_pass_all<D>(mean_c, conc, mode, cells, k, hs, ws);
     // Back to particle order: gravity, prescribed motion, the near-boundary rule of eq. (9).
 #pragma omp for schedule(static)
     for (std::ptrdiff_t s = 0; s < ns; ++s) {
       const std::size_t i = order[s];
+      if (conc) {
+        out.grad_c[i] = ws.grad_c[s];
+        out.div_r[i] = ws.div_r[s];
+      }
       if (ws.fluid[s] == kFluidRole) {
         out.acc[i] = ws.acc[s] + prm.gravity;
         const bool use_ddt = mode != Ddt::none && !(ddt_off_near && ws.near_boundary[s]);

@@ -260,6 +260,8 @@ struct InteractionParams {
   ViscositySoundSpeed visc_sound_speed = ViscositySoundSpeed::reference_c0;
   DeltaSph delta_sph;
   Vec<D> gravity = Vec<D>::Zero();  ///< g [m/s^2], e.g. (0, -9.81)
+  /// Also sum Rates::grad_c and div_r in the pair loop (for particle shifting).
+  bool concentration = false;
 };
 
 /// x^n for a whole exponent n in [1, 16] by binary powering (at most 7 multiplications), what
@@ -315,6 +317,8 @@ class InteractionWorkspace {
   std::vector<double> drho;      ///< sum of eq. (7) [kg/(m^3 s)]
   std::vector<double> ddt;       ///< sum of eq. (9) [kg/(m^3 s)]
   std::vector<std::uint8_t> near_boundary;  ///< fluid particle with a boundary neighbour
+  std::vector<Vec<D>> grad_c;    ///< Rates::grad_c (only with InteractionParams::concentration)
+  std::vector<double> div_r;     ///< Rates::div_r (likewise)
   /// The non-empty blocks of cells of each colour (CellList::colour_blocks).
   std::array<std::vector<typename CellList<D>::Block>, CellList<D>::kColours> blocks;
 };
@@ -325,6 +329,9 @@ class InteractionWorkspace {
 ///   out.drho[a]  eq. (7) (+ eq. (9) for fluid particles, see DeltaSph)           [kg/(m^3 s)]
 ///   out.max_visc max over interacting pairs of |v_ab . r_ab| / (r_ab^2 + eta^2)   [1/s]
 ///                (DualSPHysics: dt_cv = h / (c + h max_visc)).
+///   out.grad_c, out.div_r  with prm.concentration (Rates), over the pairs that interact
+///                (a boundary particle's own sums leave out its boundary neighbours); else
+///                emptied.
 /// P.p must be current (update_pressure); cells must have been built from P.pos with a cell
 /// size >= 2h. Symmetric form (see the top of this file): each pair is evaluated once and
 /// added to both particles; the result equals particle_rates for every a up to round-off, and

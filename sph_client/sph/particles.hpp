@@ -71,6 +71,11 @@ struct Rates {
   std::vector<Vec<D>> acc;
   std::vector<double> drho;  ///< drho/dt [kg/(m^3 s)]
   double max_visc = 0.0;     ///< max over particles of the viscous dt term (Monaghan & Kos) [1/s]
+  /// Only with InteractionParams::concentration (particle shifting, particle_shifting.hpp), else
+  /// empty: grad C = sum_b V_b nabla_a W_ab [1/m] and div r = sum_b V_b r_ba . nabla_a W_ab [-]
+  /// over every neighbour of any kind, for every particle.
+  std::vector<Vec<D>> grad_c;
+  std::vector<double> div_r;
 
   void resize(std::size_t n) {
     acc.assign(n, Vec<D>::Zero());

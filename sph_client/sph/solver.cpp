@@ -49,6 +49,14 @@ const SolverConfig<D>& validated(const SolverConfig<D>& c) {
                 std::to_string(d));
   }
   c.time_step.validate();
+  validate(c.shifting);
+  return c;
+}
+
+// Shifting needs grad C and div r from the pair loop.
+template <int D>
+SolverConfig<D> with_concentration(SolverConfig<D> c) {
+  c.interaction.concentration = c.interaction.concentration || c.shifting.enabled();
   return c;
 }
 
@@ -56,7 +64,7 @@ const SolverConfig<D>& validated(const SolverConfig<D>& c) {
 
 template <int D>
 Solver<D>::Solver(Particles<D> particles, const SolverConfig<D>& config, RigidBodies<D> bodies)
-    : config_(validated(config)),
+    : config_(with_concentration(validated(config))),
       P_(std::move(particles)),
       bodies_(std::move(bodies)),
       cells_(2.0 * config_.interaction.h, config_.domain_lower, config_.domain_upper) {
@@ -100,6 +108,10 @@ void Solver<D>::evaluate_rates(const Particles<D>& state, Rates<D>& out) {
   update_pressure(*target, config_.interaction.eos);
   compute_rates(*target, cells_, config_.interaction, out);
   if (wc.enabled) zero_corrected_density_rates(*target, out.drho);
+  if (config_.shifting.enabled()) {  // the last evaluation of a step is the one after_step uses
+    grad_c_ = out.grad_c;
+    div_r_ = out.div_r;
+  }
 }
 
 template <int D>
@@ -152,6 +164,13 @@ void Solver<D>::edit_particles(const ParticleEdit& edit) {
 
 template <int D>
 void Solver<D>::after_step() {
+  if (config_.shifting.enabled()) {
+    const ShiftingStats s = apply_shifting(P_, grad_c_, div_r_, config_.interaction.h, last_dt_,
+                                           config_.shifting);
+    shifting_totals_.shifted += s.shifted;
+    shifting_totals_.free_surface += s.free_surface;
+    shifting_totals_.max_shift = std::max(shifting_totals_.max_shift, s.max_shift);
+  }
   for (const DampingZone& z : config_.damping) z.apply(P_, last_dt_);
   if (config_.clamp_wall_density) {
     const double rho0 = config_.interaction.eos.rho0;

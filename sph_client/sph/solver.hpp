@@ -15,6 +15,9 @@
 //     integrator step                        SymplecticIntegrator (default) or VerletIntegrator;
 //                                            rigid bodies (rigid_body.hpp) moved after each of
 //                                            its updates, from the fluid's force on them
+//     particle shifting                      optional (shifting.coefficient > 0): fluid moved
+//                                            down the concentration gradient of the step's
+//                                            last rate evaluation (particle_shifting.hpp)
 //     damping zones                          optional, fluid velocity reduced (damping_zone.hpp)
 //     wall densities floored at rho0         optional, DualSPHysics' ComputeVelrhoBound
 //     health check                           counts fluid particles out of the domain box or
@@ -57,6 +60,7 @@
 #include "sph_client/sph/damping_zone.hpp"
 #include "sph_client/sph/integrators.hpp"
 #include "sph_client/sph/interaction.hpp"
+#include "sph_client/sph/particle_shifting.hpp"
 #include "sph_client/sph/particles.hpp"
 #include "sph_client/sph/rigid_body.hpp"
 #include "sph_client/sph/time_step.hpp"
@@ -87,6 +91,8 @@ struct SolverConfig {
   std::size_t collapse_steps = 200;
   /// Passive damping zones (damping_zone.hpp), applied to the fluid after every step.
   std::vector<DampingZone> damping;
+  /// Particle shifting after every step (particle_shifting.hpp); off by default.
+  ShiftingParams shifting;
 };
 
 /// Fluid particles in trouble after the last step (they are kept, not removed).
@@ -148,6 +154,9 @@ class Solver {
   std::size_t rate_evaluations() const;
   /// Counts of the wall correction at the last rate evaluation (all zero when it is off).
   const WallCorrectionStats& wall_correction_stats() const { return wall_stats_; }
+  /// Particles shifted, and left alone at the free surface, over all steps so far; the largest
+  /// single shift [m] (all zero when shifting is off).
+  const ShiftingStats& shifting_totals() const { return shifting_totals_; }
 
   /// sum over fluid particles of m |v|^2 / 2 [J] (per metre of span in 2-D).
   double kinetic_energy() const;
@@ -183,6 +192,9 @@ class Solver {
   double excluded_mass_ = 0.0;    // their mass [kg]
   Vec<D> last_excluded_at_ = Vec<D>::Zero();  // position of the last one [m]
   WallCorrectionStats wall_stats_;
+  ShiftingStats shifting_totals_;
+  std::vector<Vec<D>> grad_c_;  ///< of the last rate evaluation (shifting only)
+  std::vector<double> div_r_;
 };
 
 extern template class Solver<2>;

@@ -248,7 +248,8 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
     std::ofstream f(case_path);
     f << R"({"name": "flume_e2e", "dp": 0.025,
       "physics": {"coefsound": 20, "viscosity_alpha": 0.005, "visco_bound_factor": 0,
-                  "delta_sph_form": "fourtakas", "wall_correction": false},
+                  "delta_sph_form": "fourtakas", "wall_correction": false,
+                  "shifting": 2, "shifting_free_surface": 1.95},
       "time": {"t_end": 5.0},
       "geometry": {"fluid": [{"shape": "box", "lower": [0, 0], "upper": [2, 0.4]}],
                    "walls": [{"shape": "line", "points": [[-0.4, 0], [2.4, 0]], "layers": 4}]},
@@ -272,9 +273,10 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
     EXPECT_NE(line.find("lost 0, left the domain 0"), std::string::npos) << line;
   }
   EXPECT_EQ(balances, 4u) << text;  // t = 1.2, 2.4, 3.6, 4.8 s
-  // Tolerances: measured 0.108 H at WG_in, 0.055 H at x = 1 m, 0.065 H at WG_out (0.102, 0.063,
-  // 0.065 with alpha = 0.01 and the bed's wall correction; the run is deterministic: the solver
-  // is bit-identical across thread counts); about twice that.
+  // Tolerances: measured 0.108 H at WG_in, 0.062 H at x = 1 m, 0.061 H at WG_out with shifting
+  // (the example's physics; without it 0.108, 0.055, 0.065; with alpha = 0.01 and the bed's wall
+  // correction 0.102, 0.063, 0.065; the run is deterministic: the solver is bit-identical across
+  // thread counts); about twice that.
   constexpr double kH = 0.1, TOL_IN = 0.2, TOL_MID = 0.15;
   int n_in = 0, n_mid = 0, n_out = 0;
   const std::string csv = (out / "gauges.csv").string();

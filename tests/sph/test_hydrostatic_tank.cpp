@@ -349,3 +349,52 @@ TEST(HydrostaticTank, Fill3dAndAFewSteps) {
 
 }  // namespace
 }  // namespace wavebroker::sph
+
+namespace wavebroker::sph {
+namespace {
+
+// Particle shifting in the solver (SolverConfig::shifting, particle_shifting.hpp): a block of
+// water at rho0 translating at 0.3 m/s without gravity feels no force at all (p = 0 everywhere,
+// no relative motion), so a close pair inside it stays as it is; with shifting the pair is
+// pushed apart, the edges (free surface) are left alone and counted.
+TEST(HydrostaticTank, ShiftingPushesAClosePairApart) {
+  double separation[2] = {0.0, 0.0};
+  std::size_t shifted[2] = {0, 0}, surface[2] = {0, 0};
+  for (int on = 0; on < 2; ++on) {
+    Particles<2> P;
+    std::size_t a = 0, b = 0;
+    for (int i = 0; i < 20; ++i) {
+      for (int j = 0; j < 20; ++j) {
+        if (i == 10 && j == 10) a = P.size();
+        if (i == 11 && j == 10) b = P.size();
+        P.add(Vec<2>((i + 0.5) * kDp, (j + 0.5) * kDp), Vec<2>(0.3, 0.0), kRho0,
+              kRho0 * kDp * kDp, ParticleKind::fluid);
+      }
+    }
+    P.pos[a] += Vec<2>(0.5 * kDp, 0.0);
+    SolverConfig<2> cfg;
+    cfg.interaction.eos.c0 = 10.0;
+    cfg.interaction.h = 2.0 * kDp;
+    cfg.domain_lower = Vec<2>(-0.1, -0.1);
+    cfg.domain_upper = Vec<2>(0.4, 0.3);
+    cfg.reorder_every = 0;  // a and b keep their indices
+    cfg.shifting.coefficient = on ? 2.0 : 0.0;
+    Solver<2> solver(std::move(P), cfg);
+    for (int k = 0; k < 400; ++k) solver.step();
+    const auto& Q = solver.particles();
+    separation[on] = (Q.pos[a] - Q.pos[b]).norm();
+    shifted[on] = solver.shifting_totals().shifted;
+    surface[on] = solver.shifting_totals().free_surface;
+    EXPECT_TRUE(solver.worst_health().ok());
+  }
+  EXPECT_NEAR(separation[0], 0.5 * kDp, 1e-9);
+  EXPECT_EQ(shifted[0] + surface[0], 0u);
+  EXPECT_GT(shifted[1], 0u);
+  EXPECT_GT(surface[1], 0u);
+  std::printf("close pair after 400 steps: %.3f dp without shifting, %.3f dp with\n",
+              separation[0] / kDp, separation[1] / kDp);
+  EXPECT_GT(separation[1], 0.8 * kDp);  // measured 0.854 dp
+}
+
+}  // namespace
+}  // namespace wavebroker::sph

@@ -48,6 +48,7 @@ TEST(CaseFile, DefaultsAreThePapersAndDualSPHysicsChoices) {
   EXPECT_DOUBLE_EQ(c.solver.time_step.cfl, 0.2);
   EXPECT_EQ(c.solver.scheme, SolverConfig<2>::Scheme::symplectic);
   EXPECT_DOUBLE_EQ(prm.gravity[1], -9.81);
+  EXPECT_FALSE(c.solver.shifting.enabled());  // particle shifting off
   EXPECT_FALSE(c.domain_given);
   EXPECT_TRUE(c.warnings.empty());
 }
@@ -150,6 +151,23 @@ TEST(CaseFile, FileErrorsGiveThePathAndPosition) {
     EXPECT_NE(m.find("line 3"), std::string::npos) << m;
   }
   std::remove(path.c_str());
+}
+
+TEST(CaseFile, ShiftingKeysReadAndTheirMistakesNameTheKey) {
+  auto j = minimal();
+  j["physics"] = {{"shifting", 2.0}, {"shifting_free_surface", 1.95}};
+  const CaseSpec c = read_case(j);
+  EXPECT_EQ(c.solver.shifting.coefficient, 2.0);
+  EXPECT_EQ(c.solver.shifting.threshold<2>(), 1.95);
+  j["physics"]["shifting"] = -1.0;
+  EXPECT_NE(error_of(j).find("case.physics.shifting"), std::string::npos) << error_of(j);
+  j["physics"]["shifting"] = 2.0;
+  j["physics"]["shifting_free_surface"] = "high";
+  EXPECT_NE(error_of(j).find("case.physics.shifting_free_surface"), std::string::npos)
+      << error_of(j);
+  // The coupled flume example shifts (docs/validation/open_boundaries.md).
+  const CaseSpec flume = load_case(WAVEBROKER_ROOT_DIR "/examples/flume_2d/case.json");
+  EXPECT_EQ(flume.solver.shifting.coefficient, 2.0);
 }
 
 TEST(CaseFile, TheShippedDamBreakCaseReads) {
