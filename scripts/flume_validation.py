@@ -17,6 +17,7 @@
            2026-12-21), the baselines of the shifting report.
   coarse, coarse_noshift  dp = 0.04 m, 4 m, 30 periods, 1 thread, with and without shifting:
            the particle spacing (nearest neighbour, particles per dp^2) from the VTK snapshots.
+  coarse_tfs1.5  as coarse for 10 periods with DualSPHysics' free-surface threshold 1.5.
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
            the piston gain of server/active_absorption.hpp), with the reflection gauges:
@@ -61,9 +62,11 @@ def variant(mode):
         v["case"]["name"] = mode
         v["case"]["physics"]["shifting"] = 0
         return v, threads
-    if mode == "coarse":
-        v = fs.variant(mode, dp=0.04, length=4.0, periods=30)
+    if mode in ("coarse", "coarse_tfs1.5"):
+        v = fs.variant(mode, dp=0.04, length=4.0, periods=30 if mode == "coarse" else 10)
         v["case"]["output"].update(vtk_every=2.0, diagnostics_every=0.05)
+        if mode == "coarse_tfs1.5":  # DualSPHysics' 2-D free-surface threshold: the fluid shrinks
+            v["case"]["physics"]["shifting_free_surface"] = 1.5
         return v, 1
     if mode == "speed":
         v = fs.variant("speed", dp=0.01, length=5.0, periods=1)
@@ -408,6 +411,7 @@ def report(out_dir, docs):
 
 def read_vtu(path):
     """Time and point arrays of one of the client's VTK files (raw appended data, UInt64 sizes)."""
+    import numpy as np
     blob = open(path, "rb").read()
     head = blob[:blob.index(b"<AppendedData")].decode()
     start = blob.index(b"_", blob.index(b"<AppendedData")) + 1

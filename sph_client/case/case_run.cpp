@@ -342,6 +342,12 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
               c.skipped, coupling->absorbed_steps());
   }
 
+  if (solver.config().shifting.enabled()) {
+    const ShiftingStats& sh = solver.shifting_totals();
+    log->info("particle shifting: {} particle-steps shifted, {} left alone at the free surface; "
+              "largest single shift {:.3g} dp",
+              sh.shifted, sh.free_surface, sh.max_shift / spec.geometry.dp);
+  }
   sum.t_end = solver.time();
   sum.steps = solver.steps();
   sum.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
