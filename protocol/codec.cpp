@@ -86,6 +86,11 @@ BoundaryLine line_from(const json& j, const std::string& path) {
 json absorption_json(const AbsorptionSettings& a) {
   json j = {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time}};
   if (a.start_time) j["start_time"] = *a.start_time;
+  if (a.delay_travel_time) {
+    j["delay"] = "travel_time";
+  } else if (a.delay != 0.0) {
+    j["delay"] = a.delay;
+  }
   switch (a.gain) {
     case AbsorptionGain::shallow_water: j["gain"] = "shallow_water"; break;
     case AbsorptionGain::piston: j["gain"] = "piston"; break;
@@ -105,12 +110,21 @@ bool boolean_or(const JsonFields& f, const json& obj, const char* key, bool fall
 
 AbsorptionSettings absorption_from(const json& j, const std::string& path) {
   JsonFields f(j, path);
-  f.only({"inlet", "outlet", "filter_time", "start_time", "gain"});
+  f.only({"inlet", "outlet", "filter_time", "start_time", "gain", "delay"});
   AbsorptionSettings a;
   a.inlet = boolean_or(f, j, "inlet", true);
   a.outlet = boolean_or(f, j, "outlet", true);
   a.filter_time = f.number_or("filter_time", 0.0);
   if (f.has("start_time")) a.start_time = f.number("start_time");
+  if (f.has("delay")) {
+    if (j.at("delay") == "travel_time") {
+      a.delay_travel_time = true;
+    } else if (j.at("delay").is_number()) {
+      a.delay = f.number("delay");
+    } else {
+      f.fail("delay", "expected a number [s] or \"travel_time\"");
+    }
+  }
   if (f.has("gain")) {
     const json& g = j.at("gain");
     if (g.is_number()) {
@@ -461,6 +475,10 @@ void check_absorption(const AbsorptionSettings& a, std::size_t n_gauge) {
   if (a.gain == AbsorptionGain::given && !(std::isfinite(a.gain_value) && a.gain_value > 0.0)) {
     throw ProtocolError(ErrorCode::bad_scene, key + "gain = " + std::to_string(a.gain_value) +
                                                   " 1/s must be finite and > 0");
+  }
+  if (!std::isfinite(a.delay) || a.delay < 0.0) {
+    throw ProtocolError(ErrorCode::bad_scene, key + "delay = " + std::to_string(a.delay) +
+                                                  " s must be finite and >= 0 (0: none)");
   }
   if (a.start_time && !std::isfinite(*a.start_time)) {
     throw ProtocolError(ErrorCode::bad_scene, key + "start_time is not finite");

@@ -1,7 +1,9 @@
 #include "server/active_absorption.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "wave_sources/dispersion.hpp"
@@ -14,6 +16,37 @@ double ActiveAbsorption::LowPass::update(double e, double dt, double tau) {
   return value;
 }
 
+double ActiveAbsorption::DelayLine::shifted(double t, double e, double delay) {
+  if (delay <= 0.0) return e;
+  samples.emplace_back(t, e);
+  const double want = t - delay;
+  // Keep the last sample at or before `want` and everything after it.
+  while (samples.size() >= 2 && samples[1].first <= want) samples.pop_front();
+  if (samples.front().first > want) return std::numeric_limits<double>::quiet_NaN();
+  const auto& [ta, ea] = samples[0];
+  const auto& [tb, eb] = samples[1];  // exists: the newest sample is at t > want
+  return ea + (want - ta) / (tb - ta) * (eb - ea);
+}
+
+std::array<double, 2> absorption_delays(const protocol::AbsorptionSettings& settings,
+                                        const protocol::Scene& scene, double period,
+                                        bool& no_period) {
+  no_period = false;
+  if (!settings.delay_travel_time) return {settings.delay, settings.delay};
+  if (!(period > 0.0 && std::isfinite(period))) {
+    no_period = true;
+    return {0.0, 0.0};
+  }
+  const double omega = 2.0 * std::numbers::pi / period;
+  const double c = omega / waves::solve_dispersion(omega, scene.depth, scene.g);
+  std::array<double, 2> d{0.0, 0.0};
+  const double x[2] = {scene.inlet.x, scene.outlet.x};
+  for (std::size_t k = 0; k < 2 && k < scene.gauge_x.size(); ++k) {
+    d[k] = std::max(0.0, std::abs(scene.gauge_x[k] - x[k]) / c - scene.dt_coupling);
+  }
+  return d;
+}
+
 double piston_absorption_gain(double omega, double depth, double g) {
   const double kd = waves::solve_dispersion(omega, depth, g) * depth;
   if (kd > 300.0) return 0.5 * omega;  // deep water: (sinh 2kd + 2kd) / (4 sinh^2 kd) -> 1/2
@@ -22,8 +55,12 @@ double piston_absorption_gain(double omega, double depth, double g) {
 }
 
 ActiveAbsorption::ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g,
-                                   double depth, int direction, double period)
-    : settings_(settings), c_(std::sqrt(g / depth)), sign_(direction < 0 ? -1.0 : 1.0) {
+                                   double depth, int direction, double period,
+                                   std::array<double, 2> delay)
+    : settings_(settings),
+      c_(std::sqrt(g / depth)),
+      sign_(direction < 0 ? -1.0 : 1.0),
+      delay_(delay) {
   assert(g > 0.0 && depth > 0.0);
   using protocol::AbsorptionGain;
   if (settings.gain == AbsorptionGain::given) c_ = settings.gain_value;
@@ -46,20 +83,23 @@ ActiveAbsorption::Correction ActiveAbsorption::correct(double t, double dt,
   const bool active = settings_.start_time ? t >= *settings_.start_time : !source_ramping;
   if (!active) return c;
   // e = eta_WG - eta_AWAS [m] at gauge i, filtered; a missing (NaN) reading skips boundary i.
-  auto error = [&](std::size_t i, LowPass& filter, double& du, double sign) {
+  // With a delay D, e(t - D) from the record of earlier errors (none before it reaches back).
+  auto error = [&](std::size_t i, LowPass& filter, DelayLine& line, double& du, double sign) {
     assert(i < eta_gauge.size() && i < eta_awas.size());
     const double e = eta_gauge[i] - eta_awas[i];
     if (!std::isfinite(e)) {
       ++skipped_;
       return;
     }
-    du = sign * c_ * filter.update(e, dt, settings_.filter_time);
+    const double e_d = line.shifted(t, e, delay_[i]);
+    if (!std::isfinite(e_d)) return;
+    du = sign * c_ * filter.update(e_d, dt, settings_.filter_time);
     c.applied = true;
   };
   // eq. 15: u_in = u_1 - (eta_WG,in - eta_AWAS,in) sqrt(g/d)
-  if (settings_.inlet) error(0, in_, c.du_in, -sign_);
+  if (settings_.inlet) error(0, in_, in_line_, c.du_in, -sign_);
   // eq. 16: u_out = u_2 - (eta_AWAS,out - eta_WG,out) sqrt(g/d) = u_2 + (eta_WG,out - eta_AWAS,out) sqrt(g/d)
-  if (settings_.outlet) error(1, out_, c.du_out, +sign_);
+  if (settings_.outlet) error(1, out_, out_line_, c.du_out, +sign_);
   if (c.du_in != 0.0) {
     for (double& u : u_in) u += c.du_in;
   }

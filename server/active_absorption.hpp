@@ -37,6 +37,17 @@
 // phase-shifted against its target): e_f += (1 - exp(-dt/tau)) (e - e_f), exact for e constant
 // over the step. tau = 0: no filter, e_f = e. e_f starts at 0 when the correction starts.
 //
+// Delay. An error wave leaving the domain passes the gauge first and reaches the buffer zone,
+// where the correction acts, |x_gauge - x_boundary| / c later (likewise a reflected wave at the
+// inlet). With delay D > 0 the correction applied after the request at t uses e(t - D),
+// linearly interpolated between the requests' errors; none is made before the record reaches
+// back that far. "travel_time" sets D per boundary to |gauge_x - x| / c - dt_c (c: the linear
+// phase speed at the source's period and the scene's depth, dt_c: the coupling step, which the
+// one-step lag above already adds; not below 0); without a period it falls back to 0 with a
+// warning. In the paper's flume (T = 1.2 s, d = 0.4 m: c = 1.614 m/s) with d_WG = 0.16 m that is
+// 0.16 / 1.614 - 0.01 = 0.089 s: without it the correction leads the error wave arriving at the
+// zone by 0.099 s, 30 deg of its phase. The paper applies e(t) (D = 0, the default).
+//
 // Start. Before start_time (of the measurement t) no correction is made; without a start_time
 // none is made while the source's ramp-up runs (like DualSPHysics' startawas, which defaults to
 // the ramp time).
@@ -46,8 +57,11 @@
 //
 // Call order: construct once per session; correct() once per step, in step order.
 
+#include <array>
 #include <cstdint>
+#include <deque>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "protocol/messages.hpp"
@@ -65,8 +79,9 @@ class ActiveAbsorption {
 
   /// g [m/s^2], depth d [m]; direction +1 when the outlet lies downstream (+x) of the inlet;
   /// period [s] of the source for the piston gain (0: unknown, then sqrt(g/d)).
+  /// delay [s]: D of the inlet and of the outlet correction (absorption_delays).
   ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g, double depth,
-                   int direction = +1, double period = 0.0);
+                   int direction = +1, double period = 0.0, std::array<double, 2> delay = {0.0, 0.0});
 
   /// eta_gauge: measured at time t (the request); eta_awas: the source at the same gauges and
   /// the same t; dt: [s] since the previous call (the request's dt); source_ramping: whether the
@@ -79,6 +94,7 @@ class ActiveAbsorption {
   std::uint64_t corrected_steps() const { return corrected_; }
   std::uint64_t skipped_non_finite() const { return skipped_; }  ///< boundary-steps skipped
   double gain() const { return c_; }  ///< G [1/s]
+  const std::array<double, 2>& delay() const { return delay_; }  ///< D in, out [s]
   /// Whether the piston gain was asked for but no period was known (G = sqrt(g/d) then).
   bool piston_without_period() const { return piston_without_period_; }
   const protocol::AbsorptionSettings& settings() const { return settings_; }
@@ -94,12 +110,29 @@ class ActiveAbsorption {
   bool piston_without_period_ = false;
   double c_;              ///< G [1/s]: eqs. 15-16's factor
   double sign_;           ///< +1 / -1 from the flume's direction
+  /// The errors of the last requests, to read e(t - D) from.
+  struct DelayLine {
+    std::deque<std::pair<double, double>> samples;  // (t, e)
+    /// Stores (t, e) and returns e at t - delay (e itself for delay 0; NaN before the record).
+    double shifted(double t, double e, double delay);
+  };
+
   LowPass in_, out_;
+  DelayLine in_line_, out_line_;
+  std::array<double, 2> delay_;
   std::uint64_t corrected_ = 0, skipped_ = 0;
 };
 
 /// The piston gain omega (sinh 2kd + 2kd) / (4 sinh^2 kd) [1/s] for angular frequency omega
 /// [rad/s], depth d [m], gravity g [m/s^2] (k from the linear dispersion relation).
 double piston_absorption_gain(double omega, double depth, double g);
+
+/// D of each boundary [s] for settings (see "Delay" above): settings.delay for both, or with
+/// delay_travel_time |gauge_x[k] - x_k| / c - dt_coupling (not below 0) for the inlet (k = 0)
+/// and the outlet (k = 1), c the linear phase speed at `period` [s] in scene.depth; period <= 0
+/// gives {0, 0} and sets no_period.
+std::array<double, 2> absorption_delays(const protocol::AbsorptionSettings& settings,
+                                        const protocol::Scene& scene, double period,
+                                        bool& no_period);
 
 }  // namespace wavebroker::server

@@ -1,5 +1,6 @@
 #include "server/session_logic.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -204,10 +205,18 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
   if (s.absorption) {
     const int direction = s.outlet.x >= s.inlet.x ? +1 : -1;
     const double period = source_period(source_description);
-    absorption_ =
-        std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction, period);
+    bool no_period = false;
+    const std::array<double, 2> delay = absorption_delays(*s.absorption, s, period, no_period);
+    absorption_ = std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction,
+                                                     period, delay);
     nlohmann::json a = absorption_described(*s.absorption);
     a["gain_per_s"] = absorption_->gain();
+    a["delay_s"] = {delay[0], delay[1]};
+    if (no_period) {
+      logger("session")->warn("session {}: absorption delay \"travel_time\" needs the source's "
+                              "period (T or Tp); no delay is applied",
+                              id_);
+    }
     if (record_) record_->open_absorption(a);
     logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s "
                             "(sqrt(g/d) = {:.4g} 1/s)",
@@ -390,6 +399,7 @@ nlohmann::json SessionLogic::status() const {
   if (absorption_) {
     reply["absorption"] = absorption_described(absorption_->settings());
     reply["absorption"]["gain_per_s"] = absorption_->gain();
+    reply["absorption"]["delay_s"] = {absorption_->delay()[0], absorption_->delay()[1]};
     reply["absorption"]["corrected_steps"] = absorption_->corrected_steps();
     reply["absorption"]["skipped_non_finite"] = absorption_->skipped_non_finite();
   }

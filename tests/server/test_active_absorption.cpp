@@ -1,6 +1,7 @@
 // Active absorption (paper eqs. 15-16) on synthetic gauge data: signs, magnitudes, filter, start,
-// missing readings, per-boundary switches.
+// missing readings, per-boundary switches, the delay of the error signal.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -186,6 +187,70 @@ TEST(ActiveAbsorption, EachBoundaryCanBeSwitchedOff) {
   ActiveAbsorption b(t, kG, kD);
   EXPECT_NEAR(b.correct(0.0, 0.01, std::vector{0.01}, std::vector{0.0}, false, l.u_in, l.u_out)
                   .du_in, -0.01 * kC, 1e-15);
+}
+
+}  // namespace
+}  // namespace wavebroker::server
+
+namespace wavebroker::server {
+namespace {
+
+// Delay (active_absorption.hpp "Delay"): the correction after the request at t uses the error at
+// t - D, linearly interpolated between requests; none before the record reaches back.
+TEST(ActiveAbsorption, DelayedCorrectionUsesTheErrorDSecondsEarlier) {
+  constexpr double kDt = 0.01, kDelay = 0.089;
+  const double omega = 2.0 * std::acos(-1.0) / 1.2;
+  ActiveAbsorption a(from_start(), kG, kD, +1, 0.0, {kDelay, 0.0});
+  EXPECT_EQ(a.delay()[0], kDelay);
+  int first = -1;
+  double worst = 0.0;
+  for (int n = 0; n < 300; ++n) {
+    const double t = n * kDt;
+    const double e = 0.01 * std::sin(omega * t);
+    Lines l;
+    const auto c = a.correct(t, kDt, std::vector{e, 0.02}, std::vector{0.0, 0.02 + e}, false,
+                             l.u_in, l.u_out);
+    EXPECT_NEAR(c.du_out, -e * kC, 1e-15);  // the outlet has no delay
+    if (t < kDelay - 1e-12) {
+      EXPECT_EQ(c.du_in, 0.0) << t;
+      continue;
+    }
+    if (first < 0) first = n;
+    // Linear interpolation over dt: error at most (omega dt)^2 / 8 of the amplitude.
+    worst = std::max(worst, std::abs(c.du_in + 0.01 * std::sin(omega * (t - kDelay)) * kC));
+  }
+  EXPECT_EQ(first, 9);  // t = 0.09 s is the first request with t - D >= 0
+  EXPECT_LT(worst, 0.01 * kC * std::pow(omega * kDt, 2) / 8.0 + 1e-15);
+  EXPECT_GT(worst, 0.0);  // it does interpolate (0.089 is not a multiple of dt)
+}
+
+TEST(ActiveAbsorption, TravelTimeDelaysFromTheGaugeDistancesAndThePhaseSpeed) {
+  protocol::AbsorptionSettings s = from_start();
+  protocol::Scene scene;
+  scene.g = kG;
+  scene.depth = kD;
+  scene.dt_coupling = 0.01;
+  scene.inlet.x = 0.0;
+  scene.outlet.x = 4.0;
+  scene.gauge_x = {0.16, 3.92};
+  bool no_period = true;
+  s.delay = 0.05;
+  auto d = absorption_delays(s, scene, 1.2, no_period);
+  EXPECT_FALSE(no_period);
+  EXPECT_EQ(d[0], 0.05);  // a given delay, for both
+  EXPECT_EQ(d[1], 0.05);
+  s.delay_travel_time = true;
+  d = absorption_delays(s, scene, 1.2, no_period);
+  // T = 1.2 s, d = 0.4 m: kd = 1.29801, c = omega / k = 1.613540 m/s (linear dispersion, solved
+  // separately); 0.16 / c - 0.01 and 0.08 / c - 0.01.
+  EXPECT_NEAR(d[0], 0.16 / 1.6135401 - 0.01, 1e-6);
+  EXPECT_NEAR(d[1], 0.08 / 1.6135401 - 0.01, 1e-6);
+  scene.gauge_x = {0.005, 3.995};  // closer than one coupling step's travel: no delay
+  d = absorption_delays(s, scene, 1.2, no_period);
+  EXPECT_EQ(d[0], 0.0);
+  d = absorption_delays(s, scene, 0.0, no_period);  // no period known
+  EXPECT_TRUE(no_period);
+  EXPECT_EQ(d[1], 0.0);
 }
 
 }  // namespace

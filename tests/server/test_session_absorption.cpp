@@ -192,6 +192,16 @@ TEST(SessionAbsorption, BadSettingsAreRejectedWithTheirKey) {
   }
   {
     SessionLogic logic(1, config());
+    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", -0.1}}), ErrorCode::bad_scene),
+                HasSubstr("hello.scene.absorption.delay"));
+  }
+  {
+    SessionLogic logic(1, config());
+    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", "late"}}), ErrorCode::bad_payload),
+                HasSubstr("hello.scene.absorption.delay"));
+  }
+  {
+    SessionLogic logic(1, config());
     EXPECT_THAT(error_of(raw_hello(logic, {{"gains", 2}}), ErrorCode::bad_payload),
                 HasSubstr("hello.scene.absorption.gains"));
   }
@@ -243,6 +253,15 @@ TEST(SessionAbsorption, HelloSettingsRoundTripThroughTheCodec) {
   const auto g = protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))));
   EXPECT_EQ(g.scene.absorption->gain, protocol::AbsorptionGain::given);
   EXPECT_EQ(g.scene.absorption->gain_value, 3.25);
+  EXPECT_EQ(g.scene.absorption->delay, 0.0);
+  EXPECT_FALSE(g.scene.absorption->delay_travel_time);
+  a.delay = 0.07;
+  EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
+                .scene.absorption->delay,
+            0.07);
+  a.delay_travel_time = true;
+  EXPECT_TRUE(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
+                  .scene.absorption->delay_travel_time);
   const auto d = protocol::decode_hello(protocol::encode(hello(absorbing_flume())));
   ASSERT_TRUE(d.scene.absorption);
   EXPECT_FALSE(d.scene.absorption->start_time);
