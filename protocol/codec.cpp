@@ -86,10 +86,13 @@ BoundaryLine line_from(const json& j, const std::string& path) {
 json absorption_json(const AbsorptionSettings& a) {
   json j = {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time}};
   if (a.start_time) j["start_time"] = *a.start_time;
-  if (a.delay_travel_time) {
-    j["delay"] = "travel_time";
-  } else if (a.delay != 0.0) {
-    j["delay"] = a.delay;
+  const auto delay = [&](std::size_t k) -> json {
+    return a.delay_travel_time[k] ? json("travel_time") : json(a.delay[k]);
+  };
+  if (delay(0) == delay(1)) {
+    if (delay(0) != json(0.0)) j["delay"] = delay(0);
+  } else {
+    j["delay"] = {{"inlet", delay(0)}, {"outlet", delay(1)}};
   }
   switch (a.gain) {
     case AbsorptionGain::shallow_water: j["gain"] = "shallow_water"; break;
@@ -117,12 +120,26 @@ AbsorptionSettings absorption_from(const json& j, const std::string& path) {
   a.filter_time = f.number_or("filter_time", 0.0);
   if (f.has("start_time")) a.start_time = f.number("start_time");
   if (f.has("delay")) {
-    if (j.at("delay") == "travel_time") {
-      a.delay_travel_time = true;
-    } else if (j.at("delay").is_number()) {
-      a.delay = f.number("delay");
+    // A number [s] or "travel_time", for both boundaries or as {"inlet": .., "outlet": ..}.
+    const auto one = [](const JsonFields& g, const json& v, const char* key, double& d, bool& travel) {
+      if (v == "travel_time") {
+        travel = true;
+      } else if (v.is_number()) {
+        d = g.number(key);
+      } else {
+        g.fail(key, "expected a number [s] or \"travel_time\"");
+      }
+    };
+    const json& v = j.at("delay");
+    if (v.is_object()) {
+      const JsonFields g(v, f.path("delay"));
+      g.only({"inlet", "outlet"});
+      if (g.has("inlet")) one(g, v.at("inlet"), "inlet", a.delay[0], a.delay_travel_time[0]);
+      if (g.has("outlet")) one(g, v.at("outlet"), "outlet", a.delay[1], a.delay_travel_time[1]);
     } else {
-      f.fail("delay", "expected a number [s] or \"travel_time\"");
+      one(f, v, "delay", a.delay[0], a.delay_travel_time[0]);
+      a.delay[1] = a.delay[0];
+      a.delay_travel_time[1] = a.delay_travel_time[0];
     }
   }
   if (f.has("gain")) {
@@ -476,9 +493,11 @@ void check_absorption(const AbsorptionSettings& a, std::size_t n_gauge) {
     throw ProtocolError(ErrorCode::bad_scene, key + "gain = " + std::to_string(a.gain_value) +
                                                   " 1/s must be finite and > 0");
   }
-  if (!std::isfinite(a.delay) || a.delay < 0.0) {
-    throw ProtocolError(ErrorCode::bad_scene, key + "delay = " + std::to_string(a.delay) +
-                                                  " s must be finite and >= 0 (0: none)");
+  for (double d : a.delay) {
+    if (!std::isfinite(d) || d < 0.0) {
+      throw ProtocolError(ErrorCode::bad_scene, key + "delay = " + std::to_string(d) +
+                                                    " s must be finite and >= 0 (0: none)");
+    }
   }
   if (a.start_time && !std::isfinite(*a.start_time)) {
     throw ProtocolError(ErrorCode::bad_scene, key + "start_time is not finite");

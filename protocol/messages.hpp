@@ -9,6 +9,7 @@
 //   C: control         -> B: control_reply  (any time after welcome)
 //   C: bye             -> B: bye, close     (B may also send bye on shutdown, or error)
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -42,12 +43,13 @@ struct AbsorptionSettings {
   std::optional<double> start_time;   ///< [s] no correction before; absent: while the source ramps
   AbsorptionGain gain = AbsorptionGain::shallow_water;
   double gain_value = 0.0;            ///< [1/s] G for AbsorptionGain::given
-  /// [s] the error e = eta_WG - eta_AWAS is applied this much later (e(t - delay)); 0: the paper
-  double delay = 0.0;
-  /// delay = each gauge's distance from its boundary over the source's linear phase speed, less
-  /// one coupling step (the time an outgoing error wave takes from the gauge to the buffer zone);
-  /// delay above is then unused
-  bool delay_travel_time = false;
+  /// [s] per boundary ([0] inlet, [1] outlet): the error e = eta_WG - eta_AWAS is applied this
+  /// much later (e(t - delay)); 0: the paper
+  std::array<double, 2> delay{0.0, 0.0};
+  /// per boundary: delay = the gauge's distance from its boundary over the source's linear phase
+  /// speed, less one coupling step (the time an outgoing error wave takes from the gauge to the
+  /// buffer zone); delay[k] is then unused
+  std::array<bool, 2> delay_travel_time{false, false};
 };
 
 /// hello.scene.two_way: two-way coupling (paper eqs. 17, 18): the broker blends the client's

@@ -20,6 +20,7 @@
   coarse_tfs1.5  as coarse for 10 periods with DualSPHysics' free-surface threshold 1.5.
   delay    as long for 10 periods with the absorption's error delayed by the gauge-to-zone
            travel time (coupling.absorption.delay = "travel_time"); K_R against long's first window.
+  delay_out  the same with the delay at the outlet only ({"outlet": "travel_time"}).
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
            the piston gain of server/active_absorption.hpp), with the reflection gauges:
@@ -83,11 +84,12 @@ def variant(mode):
         v = fs.variant(mode, dp=0.01, length=4.0, periods=10)
         v["case"]["physics"]["wall_correction"] = True
         return v, 2
-    if mode == "delay":  # as long for 10 periods, the absorption's error delayed by the travel time
-        v, threads = variant("long")
+    if mode in ("delay", "delay_out"):  # as long for 10 periods, the absorption's error delayed
+        v, threads = variant("long")      # by the gauge-to-zone travel time (both or the outlet)
         v["name"] = v["case"]["name"] = mode
         v["case"]["time"]["t_end"] = 10 * T
-        v["case"]["coupling"]["absorption"]["delay"] = "travel_time"
+        v["case"]["coupling"]["absorption"]["delay"] = (
+            "travel_time" if mode == "delay" else {"outlet": "travel_time"})
         return v, threads
     if mode in ("long", "noabs", "long_mdbc"):
         v = fs.variant(mode, dp=0.02, length=4.0, periods=10 if mode == "noabs" else 30,
@@ -497,7 +499,8 @@ def report_shifting(out_dir, docs):
              "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
              "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R per window [%] |",
              "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    for name in ("coarse_noshift", "coarse", "long_noshift", "long", "delay", "fine_noshift", "fine"):
+    for name in ("coarse_noshift", "coarse", "long_noshift", "long", "delay", "delay_out",
+                 "fine_noshift", "fine"):
         row = shifting_row(out_dir, name)
         parts.append(row if row else f"| {name} | not run | | | | | | | | | | | |")
     parts += ["", "## Particle spacing at dp = 0.04 m (VTK snapshots every 4 s)", "",

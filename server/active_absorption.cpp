@@ -32,17 +32,19 @@ std::array<double, 2> absorption_delays(const protocol::AbsorptionSettings& sett
                                         const protocol::Scene& scene, double period,
                                         bool& no_period) {
   no_period = false;
-  if (!settings.delay_travel_time) return {settings.delay, settings.delay};
-  if (!(period > 0.0 && std::isfinite(period))) {
-    no_period = true;
-    return {0.0, 0.0};
-  }
-  const double omega = 2.0 * std::numbers::pi / period;
-  const double c = omega / waves::solve_dispersion(omega, scene.depth, scene.g);
-  std::array<double, 2> d{0.0, 0.0};
+  std::array<double, 2> d = settings.delay;
+  const bool known = period > 0.0 && std::isfinite(period);
+  const double omega = known ? 2.0 * std::numbers::pi / period : 0.0;
+  const double c = known ? omega / waves::solve_dispersion(omega, scene.depth, scene.g) : 0.0;
   const double x[2] = {scene.inlet.x, scene.outlet.x};
-  for (std::size_t k = 0; k < 2 && k < scene.gauge_x.size(); ++k) {
-    d[k] = std::max(0.0, std::abs(scene.gauge_x[k] - x[k]) / c - scene.dt_coupling);
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (!settings.delay_travel_time[k]) continue;
+    d[k] = 0.0;
+    if (!known) {
+      no_period = true;
+    } else if (k < scene.gauge_x.size()) {
+      d[k] = std::max(0.0, std::abs(scene.gauge_x[k] - x[k]) / c - scene.dt_coupling);
+    }
   }
   return d;
 }

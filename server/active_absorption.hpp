@@ -127,10 +127,10 @@ class ActiveAbsorption {
 /// [rad/s], depth d [m], gravity g [m/s^2] (k from the linear dispersion relation).
 double piston_absorption_gain(double omega, double depth, double g);
 
-/// D of each boundary [s] for settings (see "Delay" above): settings.delay for both, or with
-/// delay_travel_time |gauge_x[k] - x_k| / c - dt_coupling (not below 0) for the inlet (k = 0)
-/// and the outlet (k = 1), c the linear phase speed at `period` [s] in scene.depth; period <= 0
-/// gives {0, 0} and sets no_period.
+/// D of each boundary [s] for settings (see "Delay" above), the inlet (k = 0) and the outlet
+/// (k = 1): settings.delay[k], or with delay_travel_time[k] |gauge_x[k] - x_k| / c - dt_coupling
+/// (not below 0), c the linear phase speed at `period` [s] in scene.depth; there period <= 0
+/// gives 0 and sets no_period.
 std::array<double, 2> absorption_delays(const protocol::AbsorptionSettings& settings,
                                         const protocol::Scene& scene, double period,
                                         bool& no_period);

@@ -513,7 +513,9 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       const protocol::AbsorptionSettings s =
           protocol::absorption_settings_from(k.object("absorption"), k.path("absorption"));
       if (!(s.filter_time >= 0.0)) a.fail("filter_time", "expected a number >= 0 [s]");
-      if (!(s.delay >= 0.0)) a.fail("delay", "expected a number >= 0 [s] or \"travel_time\"");
+      if (!(s.delay[0] >= 0.0 && s.delay[1] >= 0.0)) {
+        a.fail("delay", "expected a number >= 0 [s] or \"travel_time\" (or {\"inlet\", \"outlet\"})");
+      }
       if (s.gain == protocol::AbsorptionGain::given && !(s.gain_value > 0.0)) {
         a.fail("gain", "expected a positive number [1/s]");
       }

@@ -200,7 +200,7 @@ namespace {
 TEST(ActiveAbsorption, DelayedCorrectionUsesTheErrorDSecondsEarlier) {
   constexpr double kDt = 0.01, kDelay = 0.089;
   const double omega = 2.0 * std::acos(-1.0) / 1.2;
-  ActiveAbsorption a(from_start(), kG, kD, +1, 0.0, {kDelay, 0.0});
+  ActiveAbsorption a(from_start(), kG, kD, +1, 0.0, std::array<double, 2>{kDelay, 0.0});
   EXPECT_EQ(a.delay()[0], kDelay);
   int first = -1;
   double worst = 0.0;
@@ -234,12 +234,16 @@ TEST(ActiveAbsorption, TravelTimeDelaysFromTheGaugeDistancesAndThePhaseSpeed) {
   scene.outlet.x = 4.0;
   scene.gauge_x = {0.16, 3.92};
   bool no_period = true;
-  s.delay = 0.05;
+  s.delay = {0.05, 0.03};
   auto d = absorption_delays(s, scene, 1.2, no_period);
   EXPECT_FALSE(no_period);
-  EXPECT_EQ(d[0], 0.05);  // a given delay, for both
-  EXPECT_EQ(d[1], 0.05);
-  s.delay_travel_time = true;
+  EXPECT_EQ(d[0], 0.05);  // given delays
+  EXPECT_EQ(d[1], 0.03);
+  s.delay_travel_time = {false, true};  // the outlet's from the travel time, the inlet's given
+  d = absorption_delays(s, scene, 1.2, no_period);
+  EXPECT_EQ(d[0], 0.05);
+  EXPECT_NEAR(d[1], 0.08 / 1.6135401 - 0.01, 1e-6);
+  s.delay_travel_time = {true, true};
   d = absorption_delays(s, scene, 1.2, no_period);
   // T = 1.2 s, d = 0.4 m: kd = 1.29801, c = omega / k = 1.613540 m/s (linear dispersion, solved
   // separately); 0.16 / c - 0.01 and 0.08 / c - 0.01.
@@ -251,6 +255,10 @@ TEST(ActiveAbsorption, TravelTimeDelaysFromTheGaugeDistancesAndThePhaseSpeed) {
   d = absorption_delays(s, scene, 0.0, no_period);  // no period known
   EXPECT_TRUE(no_period);
   EXPECT_EQ(d[1], 0.0);
+  s.delay_travel_time = {false, false};
+  d = absorption_delays(s, scene, 0.0, no_period);  // given delays need none
+  EXPECT_FALSE(no_period);
+  EXPECT_EQ(d[0], 0.05);
 }
 
 }  // namespace

@@ -202,6 +202,16 @@ TEST(SessionAbsorption, BadSettingsAreRejectedWithTheirKey) {
   }
   {
     SessionLogic logic(1, config());
+    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", {{"outlet", -1.0}}}}), ErrorCode::bad_scene),
+                HasSubstr("hello.scene.absorption.delay"));
+  }
+  {
+    SessionLogic logic(1, config());
+    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", {{"out", 0.1}}}}), ErrorCode::bad_payload),
+                HasSubstr("hello.scene.absorption.delay.out"));
+  }
+  {
+    SessionLogic logic(1, config());
     EXPECT_THAT(error_of(raw_hello(logic, {{"gains", 2}}), ErrorCode::bad_payload),
                 HasSubstr("hello.scene.absorption.gains"));
   }
@@ -253,15 +263,18 @@ TEST(SessionAbsorption, HelloSettingsRoundTripThroughTheCodec) {
   const auto g = protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))));
   EXPECT_EQ(g.scene.absorption->gain, protocol::AbsorptionGain::given);
   EXPECT_EQ(g.scene.absorption->gain_value, 3.25);
-  EXPECT_EQ(g.scene.absorption->delay, 0.0);
-  EXPECT_FALSE(g.scene.absorption->delay_travel_time);
-  a.delay = 0.07;
-  EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
-                .scene.absorption->delay,
-            0.07);
-  a.delay_travel_time = true;
-  EXPECT_TRUE(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
-                  .scene.absorption->delay_travel_time);
+  EXPECT_EQ(g.scene.absorption->delay, (std::array<double, 2>{0.0, 0.0}));
+  EXPECT_EQ(g.scene.absorption->delay_travel_time, (std::array<bool, 2>{false, false}));
+  const auto round_trip = [&] {
+    return *protocol::decode_hello(protocol::encode(hello(absorbing_flume(a)))).scene.absorption;
+  };
+  a.delay = {0.07, 0.07};  // one number for both
+  EXPECT_EQ(round_trip().delay, a.delay);
+  a.delay = {0.0, 0.02};   // {"inlet": 0, "outlet": 0.02}
+  EXPECT_EQ(round_trip().delay, a.delay);
+  a.delay_travel_time = {false, true};
+  EXPECT_EQ(round_trip().delay_travel_time, a.delay_travel_time);
+  EXPECT_EQ(round_trip().delay[0], 0.0);
   const auto d = protocol::decode_hello(protocol::encode(hello(absorbing_flume())));
   ASSERT_TRUE(d.scene.absorption);
   EXPECT_FALSE(d.scene.absorption->start_time);

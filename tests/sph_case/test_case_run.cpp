@@ -2,6 +2,7 @@
 // for 10 s keeps its mass and loses energy only (the issue's "energy and mass bookkeeping in a
 // closed tank over 10 s"), and a coarse dam break writes every output file.
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -173,6 +174,13 @@ TEST(CaseRun, CoupledCaseOffTheLatticeOrTheStillWaterLevelIsRefused) {
   EXPECT_NE(error(j).find("case.coupling.absorption.gain: expected \"shallow_water\""),
             std::string::npos)
       << error(j);
+  // The delay of the error signal: both zones, or per zone.
+  j["coupling"]["absorption"] = {{"delay", {{"outlet", "travel_time"}}}};
+  EXPECT_EQ(read_case(j).coupling.absorption->delay_travel_time, (std::array<bool, 2>{false, true}));
+  j["coupling"]["absorption"] = {{"delay", 0.05}};
+  EXPECT_EQ(read_case(j).coupling.absorption->delay, (std::array<double, 2>{0.05, 0.05}));
+  j["coupling"]["absorption"] = {{"delay", -0.05}};
+  EXPECT_NE(error(j).find("case.coupling.absorption.delay"), std::string::npos) << error(j);
 }
 
 }  // namespace
