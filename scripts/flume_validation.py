@@ -114,7 +114,7 @@ def done_line(run_dir):
     """steps, wall seconds, particles from the client's 'done:' and 'case' log lines."""
     text = open(os.path.join(run_dir, "client.log")).read()
     m = re.search(r"done: t = ([0-9.]+) s in (\d+) steps, ([0-9.]+) s wall", text)
-    p = re.search(r"(\d+) fluid \+ (\d+) wall particles", text)
+    p = re.search(r"(\d+) fluid \+ (\d+) wall( particles| \+)", text)
     b = re.search(r"open boundaries: (\d+) inlet \+ outlet buffer particles", text)
     out = {}
     if m:
@@ -529,8 +529,10 @@ def report_shifting(out_dir, docs):
                      f"{dd['wall']:.1f} | {per_s[name]:.0f} |")
     if len(per_s) == 2:
         parts += ["", f"Shifting costs {100 * (per_s['speed'] / per_s['speed_noshift'] - 1):+.1f} % "
-                  f"wall time; DualSPHysics' 349 s per simulated second (issue: 391 s) is "
-                  f"{349 / per_s['speed']:.2f}x ({391 / per_s['speed']:.2f}x) ours with shifting."]
+                  "wall time (both runs on the same machine, one after the other). DualSPHysics' "
+                  f"349 s per simulated second (issue: 391 s), measured on another machine, is "
+                  f"{349 / per_s['speed']:.2f}x ({391 / per_s['speed']:.2f}x) this run with "
+                  "shifting; machines here differ by up to 2x (docs/validation/open_boundaries.md)."]
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)
