@@ -298,7 +298,8 @@ void update_pressure(Particles<D>& P, const TaitEos& eos);
 /// Scratch of compute_rates, kept between calls so that an evaluation allocates nothing once
 /// the particle count stops growing: the fields of the particles in the cell list's slot order
 /// and the per-slot sums. Per particle: 2 Vec<D>, 6 doubles and 2 bytes (82 bytes in 2-D, 98 in
-/// 3-D); 8 more with pair_mean sound speeds; plus the block lists (per block of cells).
+/// 3-D); 8 more with pair_mean sound speeds, 24 (32) more with concentration; plus the block
+/// lists (per block of cells).
 template <int D>
 class InteractionWorkspace {
  public:

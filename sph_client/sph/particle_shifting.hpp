@@ -9,8 +9,9 @@
 //   delta r_a = -A h |v_a| dt grad C_a       when div r_a >= threshold (else 0: free surface)
 //
 // with V_b = m_b / rho_b, A = coefficient (DualSPHysics' ShiftCoef = -A, its default -2) and
-// threshold = DualSPHysics' ShiftTFS (1.5 in 2-D, 2.75 in 3-D). Velocity and density are left as
-// they are (as DualSPHysics does).
+// the threshold as DualSPHysics' ShiftTFS, by default 1.95 in 2-D (see below; DualSPHysics
+// suggests 1.5) and DualSPHysics' 2.75 in 3-D (not measured here). Velocity and density are
+// left as they are (as DualSPHysics does).
 //
 // Why the coupled flume needs it (docs/validation/open_boundaries.md): with the continuity
 // density, a uniform field of pressure exerts no force on the particles whatever their spacing
@@ -25,7 +26,10 @@
 //
 // The free-surface rule keeps surface particles from being pushed out of the water (their
 // kernel support is cut by the surface, so grad C points into the water); DualSPHysics' basic
-// shifting does the same.
+// shifting does the same. On a lattice with h = 2 dp the top row has div r = 1.18, the second
+// 1.63, the third 1.94, the interior 2 (1.97-2.03 in a running flume). With 1.5 the second row is
+// shifted and pulled up out of the denser interior: the coupled flume lost 5 % of its fluid in
+// 12 s at dp = 0.04 m; with 1.95 the top three rows stay and the count holds.
 //
 // Only fluid particles are shifted. In the solver (solver.hpp) the sums come from the last rate
 // evaluation of the step (for Symplectic at x^{n+1/2}, as DualSPHysics takes them from its
@@ -43,7 +47,7 @@ namespace wavebroker::sph {
 struct ShiftingParams {
   double coefficient = 0.0;  ///< A >= 0 [-]; 0 switches shifting off (DualSPHysics: 2)
   /// div r below this marks a free-surface particle, which is not shifted [-]; 0: the dimension's
-  /// default (1.5 in 2-D, 2.75 in 3-D).
+  /// default (1.95 in 2-D, 2.75 in 3-D).
   double free_surface_threshold = 0.0;
 
   bool enabled() const { return coefficient > 0.0; }
@@ -51,7 +55,7 @@ struct ShiftingParams {
   template <int D>
   double threshold() const {
     if (free_surface_threshold > 0.0) return free_surface_threshold;
-    return D == 2 ? 1.5 : 2.75;
+    return D == 2 ? 1.95 : 2.75;
   }
 };
 

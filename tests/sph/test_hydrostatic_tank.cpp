@@ -393,7 +393,7 @@ TEST(HydrostaticTank, ShiftingPushesAClosePairApart) {
   EXPECT_GT(surface[1], 0u);
   std::printf("close pair after 400 steps: %.3f dp without shifting, %.3f dp with\n",
               separation[0] / kDp, separation[1] / kDp);
-  EXPECT_GT(separation[1], 0.8 * kDp);  // measured 0.854 dp
+  EXPECT_GT(separation[1], 0.8 * kDp);  // measured 0.838 dp (deterministic)
 }
 
 }  // namespace

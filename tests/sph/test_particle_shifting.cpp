@@ -135,11 +135,11 @@ TEST(ParticleShifting, FreeSurfaceRowsAndOtherKindsStay) {
   const std::size_t second = nearest(P, Vec<2>(0.1, 18.5 * kDp));
   const std::size_t third = nearest(P, Vec<2>(0.1, 17.5 * kDp));
   std::vector<Vec<2>> shift;
-  displacements(P, 1e-4, ShiftingParams{2.0, 0.0}, shift);
+  displacements(P, 1e-4, ShiftingParams{2.0, 1.5}, shift);  // DualSPHysics' 2-D threshold
   EXPECT_EQ(shift[top], Vec<2>::Zero());
   EXPECT_GT(shift[second][1], 0.0);  // pulled up, out of the denser interior
   EXPECT_EQ(shift.back(), Vec<2>::Zero());  // the wall particle
-  const ShiftingStats s = displacements(P, 1e-4, ShiftingParams{2.0, 1.95}, shift);
+  const ShiftingStats s = displacements(P, 1e-4, ShiftingParams{2.0, 0.0}, shift);  // 1.95
   EXPECT_EQ(shift[second], Vec<2>::Zero());
   EXPECT_EQ(shift[third], Vec<2>::Zero());
   // 20 columns, 3 rows near the surface, plus the bottom rows and side columns of the block,
@@ -180,7 +180,7 @@ TEST(ParticleShifting, RefusesBadParameters) {
   EXPECT_THROW(validate(ShiftingParams{2.0, -0.5}), InputError);
   EXPECT_THROW(validate(ShiftingParams{std::nan(""), 0.0}), InputError);
   EXPECT_NO_THROW(validate(ShiftingParams{0.0, 0.0}));
-  EXPECT_EQ(ShiftingParams{}.threshold<2>(), 1.5);
+  EXPECT_EQ(ShiftingParams{}.threshold<2>(), 1.95);
   EXPECT_EQ(ShiftingParams{}.threshold<3>(), 2.75);
   EXPECT_FALSE(ShiftingParams{}.enabled());
 }
