@@ -109,8 +109,9 @@ void Solver<D>::evaluate_rates(const Particles<D>& state, Rates<D>& out) {
   compute_rates(*target, cells_, config_.interaction, out);
   if (wc.enabled) zero_corrected_density_rates(*target, out.drho);
   if (config_.shifting.enabled()) {  // the last evaluation of a step is the one after_step uses
-    grad_c_ = out.grad_c;
-    div_r_ = out.div_r;
+    // Swapped, not copied: the integrators never read these, and compute_rates resizes them.
+    grad_c_.swap(out.grad_c);
+    div_r_.swap(out.div_r);
   }
 }
 
