@@ -38,6 +38,7 @@ def variant(name, dp=0.02, length=4.0, layers=8, dwg=8, absorption=True, periods
     k = c["coupling"]
     k["outlet_x"] = length
     k["layers"] = layers
+    k.pop("gauge_offset", None)  # the example's offset in metres: the sweep sets it in dp
     k["gauge_offset_dp"] = dwg
     k["gauges_x"] = [length / 4, length / 2, 3 * length / 4]
     if absorption:

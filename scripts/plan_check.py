@@ -54,6 +54,7 @@ def case_for(name, p):
     c["geometry"]["fluid"][0] = {"shape": "box", "lower": [x0, 0.0], "upper": [x1, d]}
     c["geometry"]["walls"][0]["points"] = [[x0 - reach, 0.0], [x1 + reach, 0.0]]
     k = c["coupling"]
+    k.pop("gauge_offset", None)  # the plan gives the offset in dp
     k.update({"depth": d, "inlet_x": x0, "outlet_x": x1, "layers": s["layers"],
               "gauge_offset_dp": s["gauge_offset_dp"], "dt": p["coupling"]["dt"],
               "gauges_x": [round(x0 + q * (x1 - x0), 6) for q in (0.25, 0.5, 0.75)],

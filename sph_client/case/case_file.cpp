@@ -480,8 +480,8 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
 
   if (f.has("coupling")) {
     const JsonFields k(f.object("coupling"), f.path("coupling"));
-    k.only({"depth", "z_bed", "inlet_x", "outlet_x", "layers", "gauge_offset_dp", "dt", "gauges_x",
-            "source", "absorption", "two_way"});
+    k.only({"depth", "z_bed", "inlet_x", "outlet_x", "layers", "gauge_offset_dp", "gauge_offset",
+            "dt", "gauges_x", "source", "absorption", "two_way"});
     auto& cp = c.coupling;
     cp.enabled = true;
     cp.depth = positive(k, "depth");
@@ -496,7 +496,17 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       if (!(L >= 1.0 && L <= 64.0 && L == std::floor(L))) k.fail("layers", "expected an integer 1-64");
       cp.layers = static_cast<int>(L);
     }
-    cp.gauge_offset_dp = positive_or(k, "gauge_offset_dp", 8.0);
+    // WG_in / WG_out: in dp (the paper's 8 dp), or in metres, which a --case-dp run keeps (the
+    // flume's K_D at dp = 0.01 m: 0.92 with 8 dp = 0.08 m, 0.97 with 0.16 m; open_boundaries.md)
+    if (k.has("gauge_offset") && k.has("gauge_offset_dp")) {
+      k.fail("gauge_offset", "give gauge_offset [m] or gauge_offset_dp [dp], not both");
+    }
+    cp.gauge_offset_dp = k.has("gauge_offset") ? positive(k, "gauge_offset") / c.geometry.dp
+                                               : positive_or(k, "gauge_offset_dp", 8.0);
+    if (!(2.0 * cp.gauge_offset_dp * c.geometry.dp < cp.outlet_x - cp.inlet_x)) {
+      k.fail(k.has("gauge_offset") ? "gauge_offset" : "gauge_offset_dp",
+             "expected WG_in and WG_out inside the fluid: twice the offset under outlet_x - inlet_x");
+    }
     cp.dt = positive(k, "dt");
     cp.gauges_x = k.numbers_or_empty("gauges_x", 1000);
     for (double x : cp.gauges_x) {

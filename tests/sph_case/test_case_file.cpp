@@ -168,6 +168,7 @@ TEST(CaseFile, ShiftingKeysReadAndTheirMistakesNameTheKey) {
   // The coupled flume example shifts (docs/validation/open_boundaries.md).
   const CaseSpec flume = load_case(WAVEBROKER_ROOT_DIR "/examples/flume_2d/case.json");
   EXPECT_EQ(flume.solver.shifting.coefficient, 2.0);
+  EXPECT_NEAR(flume.coupling.gauge_offset_dp, 8.0, 1e-12);  // 0.16 m at its dp = 0.02 m
 }
 
 TEST(CaseFile, TheShippedDamBreakCaseReads) {
@@ -244,6 +245,34 @@ TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
   j["coupling"]["two_way"].erase("relax_time");
   j["coupling"]["two_way"]["x_begin"] = 0.0;  // on the threshold the gauge reads low
   EXPECT_NE(error_of(j).find("case.coupling.two_way.x_end: expected inlet_x + 4 dp"), std::string::npos)
+      << error_of(j);
+}
+
+TEST(CaseFile, GaugeOffsetInDpOrInMetresWhichADpOverrideKeeps) {
+  nlohmann::json j = minimal();
+  j["coupling"] = nlohmann::json::parse(R"({"depth": 0.4, "inlet_x": 0.0, "outlet_x": 1.0, "dt": 0.01})");
+  EXPECT_EQ(read_case(j).coupling.gauge_offset_dp, 8.0);  // the paper's 8 dp
+  j["coupling"]["gauge_offset"] = 0.16;                    // [m]
+  EXPECT_NEAR(read_case(j).coupling.gauge_offset_dp, 8.0, 1e-12);
+  j["dp"] = 0.01;  // what --case-dp does: the offset stays 0.16 m, now 16 dp
+  EXPECT_NEAR(read_case(j).coupling.gauge_offset_dp, 16.0, 1e-12);
+  j["coupling"]["gauge_offset_dp"] = 8;
+  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset: give gauge_offset [m] or gauge_offset_dp"),
+            std::string::npos)
+      << error_of(j);
+  j["coupling"].erase("gauge_offset_dp");
+  j["coupling"]["gauge_offset"] = -0.1;
+  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset"), std::string::npos) << error_of(j);
+  j["coupling"]["gauge_offset"] = 0.5;  // WG_in and WG_out would meet in mid-domain
+  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset: expected WG_in and WG_out inside"),
+            std::string::npos)
+      << error_of(j);
+  j["coupling"].erase("gauge_offset");
+  j["coupling"]["gauge_offset_dp"] = 30;  // 0.3 m of a 1 m domain: fine
+  EXPECT_EQ(read_case(j).coupling.gauge_offset_dp, 30.0);
+  j["coupling"]["gauge_offset_dp"] = 50;
+  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset_dp: expected WG_in and WG_out inside"),
+            std::string::npos)
       << error_of(j);
 }
 
