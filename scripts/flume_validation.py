@@ -22,6 +22,7 @@
   delay    as long for 10 periods with the absorption's error delayed by the gauge-to-zone
            travel time (coupling.absorption.delay = "travel_time"); K_R against long's first window.
   delay_out  the same with the delay at the outlet only ({"outlet": "travel_time"}).
+  long_delay_out  as long (30 periods) with the outlet delay: K_R in every 4-period window.
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
            the piston gain of server/active_absorption.hpp), with the reflection gauges:
@@ -93,6 +94,11 @@ def variant(mode):
         v["case"]["time"]["t_end"] = 10 * T
         v["case"]["coupling"]["absorption"]["delay"] = (
             "travel_time" if mode == "delay" else {"outlet": "travel_time"})
+        return v, threads
+    if mode == "long_delay_out":  # as long (30 periods) with the outlet's error delayed
+        v, threads = variant("long")
+        v["name"] = v["case"]["name"] = mode
+        v["case"]["coupling"]["absorption"]["delay"] = {"outlet": "travel_time"}
         return v, threads
     if mode in ("long", "noabs", "long_mdbc"):
         v = fs.variant(mode, dp=0.02, length=4.0, periods=10 if mode == "noabs" else 30,
