@@ -107,7 +107,8 @@ def report(out_dir, docs):
              "h = 2 dp, coefsound 20 (c0 = %.2f m/s), Fourtakas δ-SPH 0.1, Symplectic, 12 s. "
              "Fit of the mode amplitude A e^(−γt) cos(ωt + φ) + c over t > 0.5 s. Linear theory: "
              "ω = %.4f 1/s; a viscosity ν damps at γ = 2νk², and Monaghan's α acts as ν = α h c0 / 8 "
-             "(2-D), so γ_α = %.4f 1/s per 0.001 of α at dp = 0.02 m." % (C0, OMEGA_LINEAR,
+             "(2-D), so γ_α = %.4f 1/s per 0.001 of α at dp = 0.02 m. Wall times: one thread per run, "
+             "two runs at a time, other work sharing the cores; not a speed measurement." % (C0, OMEGA_LINEAR,
                                                                         viscous_gamma(0.001, 0.02)),
              "", "| run | dp [m] | l [m] | α | particles | wall [s] | A [m] | γ [1/s] | ω [1/s] | "
              "ω / linear theory | RMS fit residual / a |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
