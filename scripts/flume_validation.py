@@ -23,6 +23,7 @@
            travel time (coupling.absorption.delay = "travel_time"); K_R against long's first window.
   delay_out  the same with the delay at the outlet only ({"outlet": "travel_time"}).
   long_delay_out  as long (30 periods) with the outlet delay: K_R in every 4-period window.
+  fine_dwg16_delay_out  as fine_dwg16 with the outlet delay.
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
            the piston gain of server/active_absorption.hpp), with the reflection gauges:
@@ -84,6 +85,11 @@ def variant(mode):
         v = fs.variant("fine_dwg16", dp=0.01, length=4.0, dwg=16, periods=10)  # and the
         v["case"]["coupling"]["gauges_x"] += REFL_X                             # reflection gauges
         return v, 2
+    if mode == "fine_dwg16_delay_out":  # as fine_dwg16 with the outlet's absorption delay
+        v, threads = variant("fine_dwg16")
+        v["name"] = v["case"]["name"] = mode
+        v["case"]["coupling"]["absorption"]["delay"] = {"outlet": "travel_time"}
+        return v, threads
     if mode == "fine_mdbc":  # as fine with the bed's wall correction (mDBC)
         v = fs.variant(mode, dp=0.01, length=4.0, periods=10)
         v["case"]["physics"]["wall_correction"] = True
