@@ -580,12 +580,15 @@ def report_gauge_distance(out_dir, docs):
              "d_WG = 16 dp = 0.16 m from the thresholds, the distance the example's 8 dp is at its "
              "dp = 0.02 m. The same run with d_WG = 8 dp = 0.08 m (mode fine) is in "
              "[flume_shifting.md](flume_shifting.md): K_D 1.031, 0.986, 0.943, 0.949, 0.924, "
-             "RMS 0.032 H. Discussion in docs/validation/open_boundaries.md.", "",
+             "RMS 0.032 H. fine_dwg16_delay_out: the same with the outlet's absorption delay "
+             "(`{\"outlet\": \"travel_time\"}`). Discussion in "
+             "docs/validation/open_boundaries.md.", "",
              "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
              "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R 7.2–12 s [%] |",
              "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    row = shifting_row(out_dir, "fine_dwg16")
-    parts.append(row if row else "| fine_dwg16 | not run | | | | | | | | | | | |")
+    for name in ("fine_dwg16", "fine_dwg16_delay_out"):  # the second: with the outlet delay
+        row = shifting_row(out_dir, name)
+        parts.append(row if row else f"| {name} | not run | | | | | | | | | | | |")
     path = os.path.join(out_dir, "fine_dwg16", "gauges.csv")
     if os.path.exists(path):
         t_end = float(rows_of(path)[-1]["t_wg"])
