@@ -565,6 +565,9 @@ def wave_by_wave(path, gauges=("WG_in", "G1", "G2", "G3", "WG_out"), t_from=4 * 
         m, tg = column(rows, "eta_" + g), column(rows, "target_" + g)
         ups = [k for k in range(1, len(m)) if m[k - 1] < 0 <= m[k] and t[k] >= t_from]
         ht = fs.heights(None, [x for x, tt in zip(tg, t) if tt >= t_from])
+        if not ht:  # no whole target wave after t_from: nothing to compare against
+            out[g] = []
+            continue
         h_t = sum(ht) / len(ht)
         out[g] = [(t[a], (max(m[a:b]) - min(m[a:b])) / h_t) for a, b in zip(ups, ups[1:])]
     return out
@@ -600,6 +603,9 @@ def report_gauge_distance(out_dir, docs):
                   "|---|---|---:|---:|---:|"]
         for g, waves in wave_by_wave(path).items():
             last = [h for a, h in waves if a >= t_end - 4 * T]
+            if not last:
+                parts.append(f"| {g} | no whole wave | | | |")
+                continue
             mean = sum(last) / len(last)
             std = math.sqrt(sum((h - mean) ** 2 for h in last) / (len(last) - 1)) if len(last) > 1 else float("nan")
             parts.append(f"| {g} | " + ", ".join(f"{a:.1f}: {h:.3f}" for a, h in waves) +

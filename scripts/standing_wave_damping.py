@@ -16,7 +16,7 @@ nu damps the amplitude at gamma = 2 nu k^2 whatever the depth, with a free-slip 
 artificial viscosity acts like nu = alpha h c0 / 8 in 2-D.
 
 Usage: /usr/bin/python3 scripts/standing_wave_damping.py OUT_DIR docs/validation/standing_wave_damping
-(after building; about 25 minutes on 2 cores, two runs at a time with one thread each; a run whose
+(after building; about 40 minutes on 2 cores, two runs at a time with one thread each; a run whose
 gauges.csv is already in OUT_DIR is not run again; needs python3-numpy and python3-scipy)
 """
 import concurrent.futures as cf
