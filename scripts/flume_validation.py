@@ -24,6 +24,8 @@
   delay_out  the same with the delay at the outlet only ({"outlet": "travel_time"}).
   long_delay_out  as long (30 periods) with the outlet delay: K_R in every 4-period window.
   fine_dwg16_delay_out  as fine_dwg16 with the outlet delay.
+  fine_dwg16_long  as fine_dwg16 over 30 periods (about 90 min on 2 threads, run it alone): does
+           the K_D met over 10 periods hold, and the count, drift and reflection targets?
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
            the piston gain of server/active_absorption.hpp), with the reflection gauges:
@@ -89,6 +91,12 @@ def variant(mode):
         v, threads = variant("fine_dwg16")
         v["name"] = v["case"]["name"] = mode
         v["case"]["coupling"]["absorption"]["delay"] = {"outlet": "travel_time"}
+        return v, threads
+    if mode == "fine_dwg16_long":  # as fine_dwg16 over 30 periods, the long run's diagnostics
+        v, threads = variant("fine_dwg16")
+        v["name"] = v["case"]["name"] = mode
+        v["case"]["time"]["t_end"] = 30 * T
+        v["case"]["output"]["diagnostics_every"] = 0.05
         return v, threads
     if mode == "fine_mdbc":  # as fine with the bed's wall correction (mDBC)
         v = fs.variant(mode, dp=0.01, length=4.0, periods=10)

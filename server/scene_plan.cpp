@@ -20,8 +20,14 @@ namespace {
 constexpr double kThroughput = 1.5e6;
 constexpr double kStepFactor = 1.07;    // measured steps / CFL estimate at dp = 0.01 m
 constexpr int kLayers = 8, kGaugeDp = 8, kBedLayers = 4;
+// WG_in / WG_out at least this far from the thresholds, as a fraction of the depth: the zones'
+// near field (the paper's "transitional effects") reaches a distance set by the flow, not by dp.
+// In the flume (d = 0.4 m) the gauges at 0.08 m lost K_D 0.92 by WG_out at dp = 0.01 m, at
+// 0.16 m = 0.4 d kept 0.97-1.01 (docs/validation/open_boundaries.md, "K_D at dp = H/10").
+constexpr double kGaugeDepths = 0.4;
 // The incident wave's accuracy at the "screening" and "paper" levels (measured: K_D 0.93-1.02,
-// RMS 0.038 H at H/dp = 5; K_D 0.93 at H/dp = 10), with a margin for other waves.
+// RMS 0.038 H at H/dp = 5; K_D 0.97-1.01 at H/dp = 10 with the gauges at 0.4 d, 0.92 at 8 dp),
+// with a margin for other waves.
 constexpr double kPromisedKd[2] = {0.90, 1.10};
 constexpr double kPromisedRms = 0.06;
 constexpr double kPromisedKdMin = 1.2, kPromisedSteepMax = 0.45;
@@ -128,17 +134,21 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
   const double x_in = round_to(x_front - 0.75 * L, dp);
   const double x_out = round_to(x_back + (structure ? 1.0 : 0.75) * L + (floating ? L : 0.0), dp);
   const double length = x_out - x_in;
+  const int gauge_dp = std::max(kGaugeDp, static_cast<int>(std::ceil(kGaugeDepths * d / dp - 1e-9)));
+  const double gauge_offset = gauge_dp * dp;
   nlohmann::json gauges = nlohmann::json::array();
-  gauges.push_back(x_in + kGaugeDp * dp);
-  gauges.push_back(x_out - kGaugeDp * dp);
+  gauges.push_back(x_in + gauge_offset);
+  gauges.push_back(x_out - gauge_offset);
   plan["sph"] = {
       {"dp", dp}, {"h", h}, {"inlet_x", x_in}, {"outlet_x", x_out}, {"length", length},
-      {"length_in_wavelengths", length / L}, {"layers", kLayers}, {"gauge_offset_dp", kGaugeDp},
-      {"gauges_x", gauges},
+      {"length_in_wavelengths", length / L}, {"layers", kLayers}, {"gauge_offset_dp", gauge_dp},
+      {"gauge_offset", gauge_offset}, {"gauges_x", gauges},
       {"why", "dp = min(H, smallest structure dimension) / " + std::to_string(static_cast<int>(per)) +
                   " (accuracy \"" + accuracy + "\"), on the depth's lattice; inlet 0.75 L before the "
                   "structure, outlet 1 L behind it" + (floating ? " + 1 L of drift" : "") +
-                  "; 8 buffer layers, WG_in/WG_out 8 dp inside them (flume sweep)"}};
+                  "; 8 buffer layers (flume sweep); WG_in/WG_out 8 dp inside them, at least 0.4 depth "
+                  "(at dp = 0.01 m in the 0.4 m flume 0.08 m lost K_D 0.92 by WG_out, 0.16 m kept "
+                  "0.97-1.01)"}};
 
   // FNPF far field: generation 2 L ending 1 L before the inlet (1 L gave 0.8 H at the inlet),
   // absorption 3 L from 2 L after the outlet (the validated 20 m flume's proportions).
@@ -178,7 +188,8 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
       {"why", promised
                   ? "the incident wave at the SPH gauges: K_D (wave height over the target's) and "
                     "the RMS eta error over H; measured 0.93-1.02 and 0.038 H at H/dp = 5 (flume "
-                    "sweep), K_D 0.93 at H/dp = 10 (docs/validation/open_boundaries.md); running "
+                    "sweep), K_D 0.97-1.01 at H/dp = 10 with the gauges at 0.4 d "
+                    "(docs/validation/open_boundaries.md); running "
                     "proposals: K_D 0.91-1.05, RMS 0.028-0.043 H at kd 1.30 and 1.37 "
                     "(docs/validation/plan_check.md). A structure's motions are not promised (the "
                     "paper's box: heave RMS 0.021 m at H/5, 0.011 m at H/10)"
@@ -227,13 +238,13 @@ std::string plan_summary(const nlohmann::json& p) {
   std::snprintf(buf, sizeof buf,
                 "theory: %s (%s)\n"
                 "SPH: dp = %.4g m, x = %.4g .. %.4g m (%.3g m, %.2f wavelengths), %d buffer layers, "
-                "gauges %d dp inside\n"
+                "gauges %.3g m (%d dp) inside\n"
                 "FNPF: x = %.4g .. %.4g m, dx = %.4g m, dt = %.4g s; coupling dt = %.4g s, %s\n"
                 "estimate: %ld particles, %.0f s wall per simulated second, %.0f s for %.4g s\n",
                 p["theory"]["kind"].get<std::string>().c_str(), p["theory"]["why"].get<std::string>().c_str(),
                 s["dp"].get<double>(), s["inlet_x"].get<double>(), s["outlet_x"].get<double>(),
                 s["length"].get<double>(), s["length_in_wavelengths"].get<double>(), s["layers"].get<int>(),
-                s["gauge_offset_dp"].get<int>(), p["fnpf"]["x0"].get<double>(),
+                s["gauge_offset"].get<double>(), s["gauge_offset_dp"].get<int>(), p["fnpf"]["x0"].get<double>(),
                 p["fnpf"]["x0"].get<double>() + p["fnpf"]["length"].get<double>(), p["fnpf"]["dx"].get<double>(),
                 p["fnpf"]["dt"].get<double>(), p["coupling"]["dt"].get<double>(),
                 p["coupling"]["two_way"].get<bool>() ? "two-way" : "one-way", e["particles"].get<long>(),

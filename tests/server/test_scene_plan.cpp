@@ -25,6 +25,12 @@ TEST(ScenePlan, ThePapersFloatingBoxGetsThePapersResolutionAndDomain) {
   EXPECT_NEAR(p["sph"]["inlet_x"].get<double>(), 4.0, 0.15);
   EXPECT_NEAR(p["sph"]["length"].get<double>(), 6.12, 0.1 * 6.12);
   EXPECT_EQ(p["sph"]["layers"], 8);
+  // WG_in / WG_out at 0.4 d = 0.16 m, not the paper's 8 dp = 0.08 m: at dp = 0.01 m the flume's
+  // K_D fell to 0.92 by WG_out with 0.08 m and stayed within 0.97-1.01 with 0.16 m.
+  EXPECT_EQ(p["sph"]["gauge_offset_dp"], 16);
+  EXPECT_NEAR(p["sph"]["gauge_offset"].get<double>(), 0.16, 1e-12);
+  EXPECT_NEAR(p["sph"]["gauges_x"][0].get<double>(), p["sph"]["inlet_x"].get<double>() + 0.16, 1e-12);
+  EXPECT_NEAR(p["sph"]["gauges_x"][1].get<double>(), p["sph"]["outlet_x"].get<double>() - 0.16, 1e-12);
   EXPECT_EQ(p["theory"]["kind"], "stokes5");  // H/H_max 0.44: beyond what Stokes 2/3 carry well
   EXPECT_EQ(p["theory"]["cheaper_rejected"].size(), 3u);
   EXPECT_FALSE(p["coupling"]["two_way"].get<bool>());  // the paper: one-way is enough here
@@ -45,6 +51,7 @@ TEST(ScenePlan, ScreeningAnEmptyFlumeAndACheaperTheoryForASmallWave) {
       "x_interest": 2.0, "accuracy": "screening"})");
   const nlohmann::json p = plan_scene(s);
   EXPECT_DOUBLE_EQ(p["sph"]["dp"].get<double>(), 0.02);  // H/5, as examples/flume_2d
+  EXPECT_EQ(p["sph"]["gauge_offset_dp"], 8);  // 8 dp = 0.16 m is already 0.4 d
   EXPECT_NEAR(p["sph"]["length_in_wavelengths"].get<double>(), 2.0, 0.02);
   EXPECT_NEAR(p["sph"]["inlet_x"].get<double>() + p["sph"]["outlet_x"].get<double>(), 4.0, 0.03);
   s["wave"]["H"] = 0.01;  // H/H_max 0.04, Ursell 0.6: linear theory is enough
