@@ -24,6 +24,9 @@
   delay_out  the same with the delay at the outlet only ({"outlet": "travel_time"}).
   long_delay_out  as long (30 periods) with the outlet delay: K_R in every 4-period window.
   fine_dwg16_delay_out  as fine_dwg16 with the outlet delay.
+  fine_line  as fine (d_WG = 8 dp = 0.08 m) with the reflection gauges and a line of gauges every
+           0.25 m: the incident wave at the inlet, its decay and the reflection fitted to all of
+           them (--report-decomposition), against fine_dwg16.
   fine_dwg16_long  as fine_dwg16 over 30 periods (about 90 min on 2 threads, run it alone): does
            the K_D met over 10 periods hold, and the count, drift and reflection targets?
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
@@ -34,6 +37,7 @@
            correction, as the example had then), visc_a0.005_dbc (the example now).
 
 Usage: /usr/bin/python3 scripts/flume_validation.py OUT_DIR MODE [MODE ...]
+       /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-decomposition docs/validation/flume_decomposition
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report docs/validation/flume_long
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-shifting docs/validation/flume_shifting
 FLUME_THREADS=N overrides a mode's thread count. Each mode leaves OUT_DIR/<name>/ (case, logs,
@@ -46,6 +50,7 @@ import json
 import math
 import os
 import re
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -53,6 +58,7 @@ import flume_sweep as fs  # noqa: E402
 
 T, H = fs.T, fs.H
 REFL_X = [1.6, 1.8, 2.1]  # Mansard & Funke: x12 = 0.10 L, x13 = 0.26 L (L = 1.94 m)
+LINE_X = [0.25, 0.5, 0.75, 1.25, 1.5, 2.25, 2.5, 2.75, 3.25, 3.5, 3.75]  # with G1-G3: every 0.25 m
 # visc_* modes: alpha, coefsound, absorption gain, bed wall correction (mDBC)
 VISC = {"visc_a0.01": (0.01, 20, "shallow_water", True),
         "visc_a0.01_piston": (0.01, 20, "piston", True),
@@ -92,6 +98,10 @@ def variant(mode):
         v["name"] = v["case"]["name"] = mode
         v["case"]["coupling"]["absorption"]["delay"] = {"outlet": "travel_time"}
         return v, threads
+    if mode == "fine_line":  # as fine with the reflection gauges and a line every 0.25 m
+        v = fs.variant(mode, dp=0.01, length=4.0, periods=10)
+        v["case"]["coupling"]["gauges_x"] += REFL_X + LINE_X
+        return v, 2
     if mode == "fine_dwg16_long":  # as fine_dwg16 over 30 periods, the long run's diagnostics
         v, threads = variant("fine_dwg16")
         v["name"] = v["case"]["name"] = mode
@@ -155,8 +165,9 @@ def mansard_funke(t, etas, xs, period, wavelength):
     import numpy as np
     t = np.asarray(t)
     w = 2 * math.pi / period
-    n_per = int((t[-1] - t[0]) / period)  # whole periods only
-    keep = t <= t[0] + n_per * period
+    dt = t[1] - t[0]
+    n_per = int((t[-1] + dt - t[0]) / period + 1e-6)  # whole periods only, each sample once: a
+    keep = t < t[0] + n_per * period - 0.5 * dt      # window's last sample is dt before its end
     amps = []
     for e in etas:
         e = np.asarray(e)[keep]
@@ -176,6 +187,8 @@ def main():
         return report(out_dir, sys.argv[3])
     if len(sys.argv) > 3 and sys.argv[2] == "--report-shifting":
         return report_shifting(out_dir, sys.argv[3])
+    if len(sys.argv) > 3 and sys.argv[2] == "--report-decomposition":
+        return report_decomposition(out_dir, sys.argv[3])
     if len(sys.argv) > 3 and sys.argv[2] == "--report-gauge-distance":
         return report_gauge_distance(out_dir, sys.argv[3])
     for mode in sys.argv[2:]:
@@ -237,10 +250,11 @@ def windows(rows, t0, length):
     """Consecutive windows [t0 + j length, t0 + (j+1) length) that lie inside the record."""
     t_end = float(rows[-1]["t_wg"])
     out = []
-    a = t0
-    while a + length <= t_end + 0.02:  # the last sample is one gauge interval before the end
-        out.append([r for r in rows if a <= float(r["t_wg"]) < a + length - 1e-9])
-        a += length
+    j = 0
+    while t0 + (j + 1) * length <= t_end + 0.02:  # the last sample is a gauge interval before the end
+        a = t0 + j * length  # (not a sum of lengths: its rounding dropped a window's first sample)
+        out.append([r for r in rows if a - 1e-6 <= float(r["t_wg"]) < a + length - 1e-6])
+        j += 1
     return out
 
 
@@ -623,12 +637,140 @@ def report_gauge_distance(out_dir, docs):
               "`coupling.absorption.delay = {\"outlet\": \"travel_time\"}`; K_R in consecutive "
               "4-period windows from t = 7.2 s. The same run without the delay (long, "
               "[flume_shifting.md](flume_shifting.md)): K_R 4.8, 6.9, 6.7, 5.2, 7.0, 6.2 %, K_D "
-              "0.968, 0.954, 0.932, 0.896, 0.906, RMS 0.038 H, fluid −0.58 … +0.48 %.", "",
+              "0.968, 0.954, 0.932, 0.896, 0.906, RMS 0.038 H, fluid −0.58 … +0.48 %. Those K_R "
+              "were computed before 2026-12-22's fix of `mansard_funke` (it used the first 3 of "
+              "each window's 4 periods, and `windows` dropped a window's first sample from "
+              "t ≈ 26 s on); on the runs still at hand the fix moved K_R by −0.7 … +0.2 % "
+              "(this table: before 2.6, 4.7, 2.9, 2.8, 2.9, 3.6; fine_dwg16 3.0 → 3.2, "
+              "fine_dwg16_delay_out 5.0 → 4.3); that run's files are gone, so its figures stay "
+              "as computed.", "",
               "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
               "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R per window [%] |",
               "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     row = shifting_row(out_dir, "long_delay_out")
     parts.append(row if row else "| long_delay_out | not run | | | | | | | | | | | |")
+    text = "\n".join(parts) + "\n"
+    with open(docs + ".md", "w") as f:
+        f.write(text)
+    print(text)
+
+
+def gauge_positions(run_dir):
+    """Gauge name -> x [m] from the run's case file (WG_in / WG_out from the gauge offset)."""
+    with open(os.path.join(run_dir, "case.json")) as f:
+        c = json.load(f)
+    k = c["coupling"]
+    off = k["gauge_offset"] if "gauge_offset" in k else k.get("gauge_offset_dp", 8) * c["dp"]
+    xs = {"WG_in": k.get("inlet_x", 0.0) + off, "WG_out": k["outlet_x"] - off}
+    xs.update({f"G{j + 1}": x for j, x in enumerate(k.get("gauges_x", []))})
+    return xs
+
+
+def wave_fit(rows, xs, t0, span, wavelength, skip=("WG_in",)):
+    """The first harmonic at every gauge but `skip` (WG_in sits in the inlet's near field) fitted
+    to an incident wave that decays along x and a reflected one (least squares, Zelt & Skjelbreia
+    1992 with a decay rate mu: A(x) = a_I e^{ikx - mu x} + a_R e^{-ikx}, mu by a scan).
+    Returns a_I(x = 0) over the target's incident amplitude, mu [1/m], K_R = |a_R| / |a_I|, the
+    relative residual, and every gauge's first-harmonic amplitude over the target's there."""
+    import numpy as np
+    w = [r for r in rows if r["t_wg"] != "nan" and t0 - 1e-6 <= float(r["t_wg"]) < t0 + span - 1e-6]
+    t = np.array(column(w, "t_wg"))
+    dt = t[1] - t[0]  # whole periods, each sample once (as mansard_funke)
+    keep = t < t[0] + int((t[-1] + dt - t[0]) / T + 1e-6) * T - 0.5 * dt
+    om, k = 2 * math.pi / T, 2 * math.pi / wavelength
+
+    def amp(col):
+        e = np.array(column(w, col))[keep]
+        return 2 * np.mean((e - e.mean()) * np.exp(1j * om * t[keep]))
+    names = sorted((n for n in xs if "eta_" + n in w[0]), key=xs.get)
+    single = {n: abs(amp("eta_" + n)) / abs(amp("target_" + n)) for n in names}
+    use = [n for n in names if n not in skip]
+    x = np.array([xs[n] for n in use])
+    a = np.array([amp("eta_" + n) for n in use])
+    a_t = np.array([amp("target_" + n) for n in use])
+    target_i = abs(np.linalg.lstsq(np.exp(1j * k * x)[:, None], a_t, rcond=None)[0][0])
+    best = None
+    for mu in np.linspace(-0.2, 0.2, 801):
+        m = np.stack([np.exp(1j * k * x - mu * x), np.exp(-1j * k * x)], axis=1)
+        sol = np.linalg.lstsq(m, a, rcond=None)[0]
+        res = np.linalg.norm(m @ sol - a) / np.linalg.norm(a)
+        if best is None or res < best[0]:
+            best = (res, mu, sol)
+    res, mu, sol = best
+    return {"a_i": abs(sol[0]) / target_i, "mu": mu, "k_r": abs(sol[1]) / abs(sol[0]),
+            "residual": res, "single": single, "n": len(use)}
+
+
+def wave_fit_check(xs, wavelength):
+    """wave_fit on synthetic gauges at the run's positions (0.01 s samples, a second harmonic of
+    0.2 a): the largest error of a_I, mu and K_R over three known waves."""
+    k, om = 2 * math.pi / wavelength, 2 * math.pi / T
+    worst = [0.0, 0.0, 0.0]
+    for a_i, mu, a_r, ph in ((0.05, 0.0, 0.0, 0.0), (0.048, 0.03, 0.0015, 1.0), (0.052, -0.01, 0.003, 2.5)):
+        rows = []
+        for j in range(481):
+            t = 7.2 + 0.01 * j
+            r = {"t_wg": str(t)}
+            for n, x in xs.items():
+                ph_i = k * x - om * t
+                r["eta_" + n] = str(a_i * math.exp(-mu * x) * math.cos(ph_i) + a_r * math.cos(-k * x - om * t + ph)
+                                    + 0.2 * a_i * math.cos(2 * ph_i))
+                r["target_" + n] = str(0.05 * math.cos(ph_i) + 0.01 * math.cos(2 * ph_i))
+            rows.append(r)
+        f = wave_fit(rows, xs, 7.2, 4 * T, wavelength)
+        worst = [max(worst[0], abs(f["a_i"] - a_i / 0.05)), max(worst[1], abs(f["mu"] - mu)),
+                 max(worst[2], abs(f["k_r"] - a_r / a_i))]
+    return worst
+
+
+def report_decomposition(out_dir, docs):
+    """Incident wave, its decay and the reflection fitted to all gauges, per run and window."""
+    runs = [("fine_line", "dp = 0.01 m, d_WG = 8 dp = 0.08 m, 10 periods, gauges every 0.25 m"),
+            ("fine_dwg16", "dp = 0.01 m, d_WG = 0.16 m, 10 periods"),
+            ("fine_dwg16_delay_out", "as fine_dwg16 with the outlet delay"),
+            ("fine_dwg16_long", "as fine_dwg16 over 30 periods"),
+            ("long_delay_out", "dp = 0.02 m, d_WG = 8 dp = 0.16 m, 30 periods, outlet delay")]
+    parts = ["# The coupled flume's wave split into incident, decay and reflection", "",
+             "Generated by `scripts/flume_validation.py OUT --report-decomposition` (function "
+             "`wave_fit`): in each 4-period window the first harmonic (the wave's frequency) at every "
+             "gauge but WG_in is fitted by least squares to A(x) = a_I e^(ikx − μx) + a_R e^(−ikx), "
+             "an incident wave that decays at a rate μ along the domain and a reflected one (k the "
+             "source's wavenumber, μ by a scan of −0.2 … 0.2 1/m). a_I is given at the inlet's "
+             "threshold x = 0 over the target's incident amplitude, e^(−3.68 μ) is what the decay "
+             "leaves between the gauges WG_in and WG_out (3.68 m apart at d_WG = 0.16 m), K_R = "
+             "|a_R| / |a_I|; the residual is the misfit over |A|; ± the standard error from the spread "
+             "of the four single periods' fits (their standard deviation / 2). Unlike the zero-crossing K_D of "
+             "single gauges (which mixes the incident wave, the reflected one and the higher "
+             "harmonics), this says where the height goes. The last columns: each gauge's own "
+             "first-harmonic amplitude over the target's there, WG_in first. The example's physics "
+             "(α = 0.005, plain DBC bed, shifting), 4 m domain, n_l = 8.", "",
+             "| run | what | window from t [s] | gauges fitted | a_I(0) / target | μ [1/m] | "
+             "e^(−3.68 μ) | K_R | residual | single gauges (x: amplitude / target) |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    checks = []
+    for name, what in runs:
+        d = os.path.join(out_dir, name)
+        path = os.path.join(d, "gauges.csv")
+        if not os.path.exists(path):
+            parts.append(f"| {name} | {what} | not run | | | | | | | |")
+            continue
+        rows = rows_of(path)
+        xs = gauge_positions(d)
+        wl = source_wavelength(d)
+        checks.append((name, wave_fit_check(xs, wl)))
+        t_end = float(rows[-1]["t_wg"])
+        for t0 in [7.2 + 4 * T * j for j in range(10) if 7.2 + 4 * T * (j + 1) <= t_end + 0.05]:
+            f = wave_fit(rows, xs, t0, 4 * T, wl)
+            # the spread of the four single periods' fits: standard errors of the window's values
+            per = [wave_fit(rows, xs, t0 + j * T, T, wl) for j in range(4)]
+            se = {q: statistics.stdev(p[q] for p in per) / 2 for q in ("a_i", "mu", "k_r")}
+            single = ", ".join(f"{xs[n]:.2f}: {v:.3f}" for n, v in f["single"].items())
+            parts.append(f"| {name} | {what} | {t0:.1f} | {f['n']} | {f['a_i']:.3f} ± {se['a_i']:.3f} | "
+                         f"{f['mu']:+.4f} ± {se['mu']:.4f} | {math.exp(-3.68 * f['mu']):.3f} | "
+                         f"{100 * f['k_r']:.1f} ± {100 * se['k_r']:.1f} % | {f['residual']:.3f} | {single} |")
+    parts += ["", "The fit on synthetic gauges at each run's positions (three known waves with a second "
+              "harmonic of 0.2 a; `wave_fit_check`), largest errors of a_I / target, μ [1/m] and "
+              "K_R: " + "; ".join(f"{n} {c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}" for n, c in checks) + "."]
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)
