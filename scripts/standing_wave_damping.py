@@ -7,7 +7,8 @@ Scene: still-water depth d = 0.4 m (the flume's), initial surface eta = a cos(k 
 k = pi (wavelength 2 m, the flume's 1.99 m) and a = 0.02 m, fluid at rest, hydrostatic
 density; a tank of length l = 1, 2 or 4 m (mode 1, 2 or 4) with plain DBC walls and no
 viscosity against them (visco_bound_factor 0, as the flume's bed); the example's other physics
-(Wendland kernel h = 2 dp, coefsound 20, Fourtakas delta-SPH 0.1, Symplectic), 12 s.
+(Wendland kernel h = 2 dp, coefsound 20, Fourtakas delta-SPH 0.1, Symplectic), 12 s; without
+particle shifting, and in the 4 m tank also with the flume's shifting (A = 2) and a = 0.05 m.
 
 Measured: s(t) = (eta(0.1) - eta(0.9)) / (2 cos 0.1 pi), the mode's amplitude (the mean level
 and the second harmonic cancel), fitted with A exp(-gamma t) cos(omega t + phi) + c over t > 0.5 s.
@@ -16,7 +17,7 @@ nu damps the amplitude at gamma = 2 nu k^2 whatever the depth, with a free-slip 
 artificial viscosity acts like nu = alpha h c0 / 8 in 2-D.
 
 Usage: /usr/bin/python3 scripts/standing_wave_damping.py OUT_DIR docs/validation/standing_wave_damping
-(after building; about 40 minutes on 2 cores, two runs at a time with one thread each; a run whose
+(after building; about 55 minutes on 2 cores, two runs at a time with one thread each; a run whose
 gauges.csv is already in OUT_DIR is not run again; needs python3-numpy and python3-scipy)
 """
 import concurrent.futures as cf
@@ -37,23 +38,29 @@ D, A, K, G = 0.4, 0.02, math.pi, 9.81
 COEFSOUND = 20.0
 C0 = COEFSOUND * math.sqrt(G * D)
 OMEGA_LINEAR = math.sqrt(G * K * math.tanh(K * D))
-# name: (dp, tank length, alpha)
-RUNS = {"dp0.02_l1": (0.02, 1.0, 0.005),
-        "dp0.02_l2": (0.02, 2.0, 0.005),
-        "dp0.02_l4": (0.02, 4.0, 0.005),
-        "dp0.02_l2_a0": (0.02, 2.0, 0.0),
-        "dp0.02_l2_a0.01": (0.02, 2.0, 0.01),
-        "dp0.01_l1": (0.01, 1.0, 0.005),
-        "dp0.01_l2": (0.01, 2.0, 0.005)}
+# name: (dp, tank length, alpha, amplitude a, particle shifting A)
+RUNS = {"dp0.02_l1": (0.02, 1.0, 0.005, A, 0),
+        "dp0.02_l2": (0.02, 2.0, 0.005, A, 0),
+        "dp0.02_l4": (0.02, 4.0, 0.005, A, 0),
+        "dp0.02_l2_a0": (0.02, 2.0, 0.0, A, 0),
+        "dp0.02_l2_a0.01": (0.02, 2.0, 0.01, A, 0),
+        "dp0.01_l1": (0.01, 1.0, 0.005, A, 0),
+        "dp0.01_l2": (0.01, 2.0, 0.005, A, 0),
+        # the coupled flume's wave is larger (H = 0.1 m) and its particles are shifted: the same
+        # tank with shifting (A = 2, as examples/flume_2d) and with a = 0.05 m
+        "dp0.02_l4_shift": (0.02, 4.0, 0.005, A, 2),
+        "dp0.02_l4_a0.05": (0.02, 4.0, 0.005, 0.05, 0),
+        "dp0.02_l4_a0.05_shift": (0.02, 4.0, 0.005, 0.05, 2)}
 
 
-def case(name, dp, length, alpha):
+def case(name, dp, length, alpha, a=A, shifting=0):
     n = 400
-    top = [[length * (1 - i / n), D + A * math.cos(K * length * (1 - i / n))] for i in range(n + 1)]
+    top = [[length * (1 - i / n), D + a * math.cos(K * length * (1 - i / n))] for i in range(n + 1)]
     return {"name": name, "dimension": 2, "dp": dp,
             "description": "standing wave a cos(pi x), d = 0.4 m, scripts/standing_wave_damping.py",
             "physics": {"coefsound": COEFSOUND, "h_swl": D, "viscosity_alpha": alpha,
-                        "visco_bound_factor": 0, "delta_sph": 0.1, "delta_sph_form": "fourtakas"},
+                        "visco_bound_factor": 0, "delta_sph": 0.1, "delta_sph_form": "fourtakas",
+                        "shifting": shifting},
             "time": {"t_end": 12.0, "scheme": "symplectic"},
             "geometry": {"fluid": [{"shape": "polygon", "points": [[0, 0], [length, 0]] + top}],
                          "walls": [{"shape": "tank", "lower": [0, 0], "upper": [length, 0.6],
@@ -87,11 +94,11 @@ def fit(out_dir, name):
     s = np.array([(float(r["a"]) - float(r["b"])) / (2 * math.cos(0.1 * math.pi)) for r in rows])
     keep = t > 0.5
     model = lambda t, amp, gamma, omega, phi, c: amp * np.exp(-gamma * t) * np.cos(omega * t + phi) + c
-    p, cov = curve_fit(model, t[keep], s[keep], p0=[A, 0.02, OMEGA_LINEAR, 0.0, 0.0])
+    p, cov = curve_fit(model, t[keep], s[keep], p0=[RUNS[name][3], 0.02, OMEGA_LINEAR, 0.0, 0.0])
     resid = s[keep] - model(t[keep], *p)
     wall = float(open(os.path.join(out_dir, name, "wall")).read())
     return {"amp": p[0], "gamma": p[1], "gamma_err": math.sqrt(cov[1, 1]), "omega": p[2],
-            "resid": float(np.sqrt(np.mean(resid ** 2))), "wall": wall}
+            "resid": float(np.sqrt(np.mean(resid ** 2))) / RUNS[name][3], "wall": wall}
 
 
 def viscous_gamma(alpha, dp):
@@ -110,14 +117,15 @@ def report(out_dir, docs):
              "(2-D), so γ_α = %.4f 1/s per 0.001 of α at dp = 0.02 m. Wall times: one thread per run, "
              "two runs at a time, other work sharing the cores; not a speed measurement." % (C0, OMEGA_LINEAR,
                                                                         viscous_gamma(0.001, 0.02)),
-             "", "| run | dp [m] | l [m] | α | particles | wall [s] | A [m] | γ [1/s] | ω [1/s] | "
-             "ω / linear theory | RMS fit residual / a |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for name, (dp, length, alpha) in RUNS.items():
+             "", "| run | dp [m] | l [m] | α | a [m] | shifting A | particles | wall [s] | A [m] | γ [1/s] | "
+             "ω [1/s] | ω / linear theory | RMS fit residual / a |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, (dp, length, alpha, a, shifting) in RUNS.items():
         r = f[name]
         n = round(length / dp) * round(D / dp)
-        lines.append(f"| {name} | {dp} | {length:g} | {alpha} | {n} | {r['wall']:.0f} | {r['amp']:.4f} | "
-                     f"{r['gamma']:.4f} ± {r['gamma_err']:.4f} | {r['omega']:.4f} | "
-                     f"{r['omega'] / OMEGA_LINEAR:.4f} | {r['resid'] / A:.3f} |")
+        lines.append(f"| {name} | {dp} | {length:g} | {alpha} | {a} | {shifting} | {n} | {r['wall']:.0f} | "
+                     f"{r['amp']:.4f} | {r['gamma']:.4f} ± {r['gamma_err']:.4f} | {r['omega']:.4f} | "
+                     f"{r['omega'] / OMEGA_LINEAR:.4f} | {r['resid']:.3f} |")
     # walls: gamma = gamma_bulk + W / l and omega = omega_bulk + F / l from l = 2 and 4 m
     g2, g4 = f["dp0.02_l2"], f["dp0.02_l4"]
     w_g = (g2["gamma"] - g4["gamma"]) * 4.0
@@ -130,7 +138,7 @@ def report(out_dir, docs):
     gb12 = 2 * g2["gamma"] - g1["gamma"]   # the same W/l extrapolation from l = 1 and 2 m
     gbf = 2 * g2f["gamma"] - g1f["gamma"]
     ob12 = 2 * g2["omega"] - g1["omega"]
-    t_flume = 3.84 / 1.17  # the flume's WG_in -> WG_out at the group velocity
+    t_flume = 3.68 / 1.17  # the flume's WG_in (0.16 m) -> WG_out (3.84 m) at the group velocity
     keep = lambda gamma: math.exp(-gamma * t_flume)
     lines += ["", "## Findings", "",
               f"- **Dispersion.** ω falls with the tank length as ω_bulk + F/l (the walls' gap of "
@@ -154,12 +162,25 @@ def report(out_dir, docs):
               f"α = 0.005's measured share is {0.005 * slope:.4f} 1/s at dp = 0.02 m and, "
               f"scaling with h, {0.0025 * slope:.4f} at dp = 0.01 m.",
               f"- **What the flume can expect from the bulk scheme.** A wave needs {t_flume:.2f} s "
-              f"from the flume's WG_in to WG_out (3.84 m at c_g = 1.17 m/s); the bulk damping "
+              f"from the flume's WG_in to WG_out (3.68 m at c_g = 1.17 m/s); the bulk damping "
               f"keeps {keep(gb):.3f} of its height over that at dp = 0.02 m ({keep(gb12):.3f} with "
               f"the other extrapolation) and {keep(gbf):.3f} at dp = 0.01 m (at least "
               f"{keep(g2f['gamma']):.3f}, the l = 2 m tank with its walls): a few per cent, the "
               f"size of the decay the coupled flume shows when its gauges sit 0.16 m from the "
-              f"zones (docs/validation/open_boundaries.md)."]
+              f"zones over periods 7–10 (docs/validation/open_boundaries.md).",
+              f"- **Amplitude and particle shifting** (l = 4 m, dp = 0.02 m, α = 0.005; the "
+              f"flume's wave is H = 0.1 m and its particles are shifted): γ = "
+              f"{f['dp0.02_l4']['gamma']:.4f} 1/s at a = 0.02 m, {f['dp0.02_l4_shift']['gamma']:.4f} "
+              f"with shifting; {f['dp0.02_l4_a0.05']['gamma']:.4f} at a = 0.05 m, "
+              f"{f['dp0.02_l4_a0.05_shift']['gamma']:.4f} with shifting. Over the flume's "
+              f"{t_flume:.2f} s these keep {keep(f['dp0.02_l4']['gamma']):.3f}, "
+              f"{keep(f['dp0.02_l4_shift']['gamma']):.3f}, {keep(f['dp0.02_l4_a0.05']['gamma']):.3f} "
+              f"and {keep(f['dp0.02_l4_a0.05_shift']['gamma']):.3f} of the height (walls "
+              f"included). The coupled flume's incident wave decays at μ ≈ 0.045 1/m, γ = μ c_g ≈ "
+              f"0.053 1/s once the wave has run for 10 periods (docs/validation/flume_decomposition.md), "
+              f"{0.053 / f['dp0.02_l4_shift']['gamma']:.1f} × this tank's with its walls and "
+              f"shifting: the amplitude does not explain it, shifting adds "
+              f"{f['dp0.02_l4_shift']['gamma'] - f['dp0.02_l4']['gamma']:.4f} 1/s at a = 0.02 m."]
     with open(docs + ".md", "w") as out:
         out.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -23,11 +23,11 @@ constexpr int kLayers = 8, kGaugeDp = 8, kBedLayers = 4;
 // WG_in / WG_out at least this far from the thresholds, as a fraction of the depth: the zones'
 // near field (the paper's "transitional effects") reaches a distance set by the flow, not by dp.
 // In the flume (d = 0.4 m) the gauges at 0.08 m lost K_D 0.92 by WG_out at dp = 0.01 m, at
-// 0.16 m = 0.4 d kept 0.97-1.01 (docs/validation/open_boundaries.md, "K_D at dp = H/10").
+// 0.16 m = 0.4 d kept 0.97-1.01 over periods 7-10 (docs/validation/open_boundaries.md).
 constexpr double kGaugeDepths = 0.4;
 // The incident wave's accuracy at the "screening" and "paper" levels (measured: K_D 0.93-1.02,
-// RMS 0.038 H at H/dp = 5; K_D 0.97-1.01 at H/dp = 10 with the gauges at 0.4 d, 0.92 at 8 dp),
-// with a margin for other waves.
+// RMS 0.038 H at H/dp = 5; K_D 0.97-1.01 at H/dp = 10 with the gauges at 0.4 d over periods 7-10,
+// 0.92 at 8 dp; both dp 0.89-1.01 over later periods), with a margin for other waves.
 constexpr double kPromisedKd[2] = {0.90, 1.10};
 constexpr double kPromisedRms = 0.06;
 constexpr double kPromisedKdMin = 1.2, kPromisedSteepMax = 0.45;
@@ -148,7 +148,7 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
                   "structure, outlet 1 L behind it" + (floating ? " + 1 L of drift" : "") +
                   "; 8 buffer layers (flume sweep); WG_in/WG_out 8 dp inside them, at least 0.4 depth "
                   "(at dp = 0.01 m in the 0.4 m flume 0.08 m lost K_D 0.92 by WG_out, 0.16 m kept "
-                  "0.97-1.01)"}};
+                  "0.97-1.01 over periods 7-10)"}};
 
   // FNPF far field: generation 2 L ending 1 L before the inlet (1 L gave 0.8 H at the inlet),
   // absorption 3 L from 2 L after the outlet (the validated 20 m flume's proportions).
@@ -188,8 +188,9 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
       {"why", promised
                   ? "the incident wave at the SPH gauges: K_D (wave height over the target's) and "
                     "the RMS eta error over H; measured 0.93-1.02 and 0.038 H at H/dp = 5 (flume "
-                    "sweep), K_D 0.97-1.01 at H/dp = 10 with the gauges at 0.4 d "
-                    "(docs/validation/open_boundaries.md); running "
+                    "sweep), K_D 0.97-1.01 at H/dp = 10 with the gauges at 0.4 d over periods 7-10 "
+                    "(0.89-1.01 over periods 11-30 at both dp: the incident wave decays along the "
+                    "domain; docs/validation/open_boundaries.md); running "
                     "proposals: K_D 0.91-1.05, RMS 0.028-0.043 H at kd 1.30 and 1.37 "
                     "(docs/validation/plan_check.md). A structure's motions are not promised (the "
                     "paper's box: heave RMS 0.021 m at H/5, 0.011 m at H/10)"

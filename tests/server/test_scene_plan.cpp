@@ -26,7 +26,7 @@ TEST(ScenePlan, ThePapersFloatingBoxGetsThePapersResolutionAndDomain) {
   EXPECT_NEAR(p["sph"]["length"].get<double>(), 6.12, 0.1 * 6.12);
   EXPECT_EQ(p["sph"]["layers"], 8);
   // WG_in / WG_out at 0.4 d = 0.16 m, not the paper's 8 dp = 0.08 m: at dp = 0.01 m the flume's
-  // K_D fell to 0.92 by WG_out with 0.08 m and stayed within 0.97-1.01 with 0.16 m.
+  // K_D fell to 0.92 by WG_out with 0.08 m and stayed within 0.97-1.01 with 0.16 m (periods 7-10).
   EXPECT_EQ(p["sph"]["gauge_offset_dp"], 16);
   EXPECT_NEAR(p["sph"]["gauge_offset"].get<double>(), 0.16, 1e-12);
   EXPECT_NEAR(p["sph"]["gauges_x"][0].get<double>(), p["sph"]["inlet_x"].get<double>() + 0.16, 1e-12);
