@@ -29,7 +29,7 @@
   fine_line  as fine (d_WG = 8 dp = 0.08 m) with the reflection gauges and a line of gauges every
            0.25 m: the incident wave at the inlet, its decay and the reflection fitted to all of
            them, against fine_dwg16 (not run yet; add it to report_decomposition's list).
-  fine_dwg16_long  as fine_dwg16 over 30 periods (about 90 min on 2 threads, run it alone): does
+  fine_dwg16_long  as fine_dwg16 over 30 periods (74 min on 2 threads, run it alone): does
            the K_D met over 10 periods hold, and the count, drift and reflection targets?
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
            alpha, the sound speed (coefsound) and the absorption gain (eqs. 15-16's sqrt(g/d) or
@@ -765,6 +765,7 @@ def report_decomposition(out_dir, docs):
             ("long_delay_out", "dp = 0.02 m, d_WG = 8 dp = 0.16 m, 30 periods, outlet delay"),
             ("long_delay_out_noshift", "as long_delay_out without particle shifting, 16 periods "
              "(FLUME_PERIODS=16)"),
+            ("fine_dwg16_line", "as fine_dwg16 with gauges every 0.25 m, 14 periods"),
             ("long_delay_out_line", "as long_delay_out with gauges every 0.25 m, 16 periods"),
             ("long_delay_out_a0.0025", "as long_delay_out with α = 0.0025, 16 periods")]
     parts = ["# The coupled flume's wave split into incident, decay and reflection", "",
@@ -805,21 +806,25 @@ def report_decomposition(out_dir, docs):
             parts.append(f"| {name} | {what} | {t0:.1f} | {f['n']} | {f['a_i']:.3f} ± {se['a_i']:.3f} | "
                          f"{f['mu']:+.4f} ± {se['mu']:.4f} | {math.exp(-3.68 * f['mu']):.3f} | "
                          f"{100 * f['k_r']:.1f} ± {100 * se['k_r']:.1f} % | {f['residual']:.3f} | {single} |")
-    seven, line = os.path.join(out_dir, "long_delay_out"), os.path.join(out_dir, "long_delay_out_line")
-    if os.path.exists(os.path.join(seven, "gauges.csv")) and os.path.exists(os.path.join(line, "gauges.csv")):
-        # the same run (the gauges only measure): seven gauges against the line's eighteen
-        rows_l = rows_of(os.path.join(line, "gauges.csv"))
-        xs_l, wl = gauge_positions(line), source_wavelength(line)
+    cmp = []
+    for line in ("long_delay_out_line", "fine_dwg16_line"):
+        path = os.path.join(out_dir, line, "gauges.csv")
+        if not os.path.exists(path):
+            continue
+        # the same run as without the line (the gauges only measure): seven gauges against all
+        rows_l = rows_of(path)
+        xs_l, wl = gauge_positions(os.path.join(out_dir, line)), source_wavelength(os.path.join(out_dir, line))
         xs_7 = {n: x for n, x in xs_l.items() if n in ("WG_in", "WG_out") or x in (1.0, 2.0, 3.0, *REFL_X)}
-        cmp = []
         for t0 in (7.2, 12.0):
-            f7, f18 = wave_fit(rows_l, xs_7, t0, 4 * T, wl), wave_fit(rows_l, xs_l, t0, 4 * T, wl)
-            cmp.append(f"from t = {t0:.1f} s μ {f7['mu']:+.4f} with 7 gauges against {f18['mu']:+.4f} "
-                       f"with {f18['n']} (a_I(0) {f7['a_i']:.3f} / {f18['a_i']:.3f}, K_R "
-                       f"{100 * f7['k_r']:.1f} / {100 * f18['k_r']:.1f} %)")
-        parts += ["", "**How well seven gauges determine the fit**: long_delay_out_line is long_delay_out "
+            f7, fl = wave_fit(rows_l, xs_7, t0, 4 * T, wl), wave_fit(rows_l, xs_l, t0, 4 * T, wl)
+            cmp.append(f"{line} from t = {t0:.1f} s: μ {f7['mu']:+.4f} with 7 gauges against "
+                       f"{fl['mu']:+.4f} with {fl['n']} (a_I(0) {f7['a_i']:.3f} / {fl['a_i']:.3f}, K_R "
+                       f"{100 * f7['k_r']:.1f} / {100 * fl['k_r']:.1f} %, residual {f7['residual']:.3f} / "
+                       f"{fl['residual']:.3f})")
+    if cmp:
+        parts += ["", "**How well seven gauges determine the fit**: the *_line runs are their runs "
                   "with a line of gauges every 0.25 m (the same run to the last digit at the shared "
-                  "gauges); fitted to its seven standard gauges and to all of them: " + "; ".join(cmp) +
+                  "gauges), fitted to the seven standard gauges and to all of them: " + "; ".join(cmp) +
                   ". The ± of the table (the single periods' spread) does not include this: with "
                   "seven gauges μ is uncertain by about ±0.02 1/m, and the misfit of 4–5 % of the "
                   "amplitude that stays with 18 gauges says the two-wave model is not the whole "
