@@ -14,7 +14,8 @@
            reflection (three gauges, Mansard & Funke) with active absorption.
   long_mdbc  as long with the bed's wall correction.
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
-  *_line   any mode with a line of gauges every 0.25 m added (for --report-decomposition).
+  *_line   any mode with a line of gauges every 0.25 m added (for --report-decomposition;
+           fine_line, d_WG = 8 dp at dp = 0.01 m against fine_dwg16_line, is not run yet).
   *_noshift  speed, fine, long without particle shifting (the example's physics before
            2026-12-21), the baselines of the shifting report.
   coarse, coarse_noshift  dp = 0.04 m, 4 m, 30 periods, 1 thread, with and without shifting:
@@ -26,9 +27,6 @@
   long_delay_out  as long (30 periods) with the outlet delay: K_R in every 4-period window.
   long_delay_out_a0.0025  the same with alpha = 0.0025 (the example's 0.005 halved).
   fine_dwg16_delay_out  as fine_dwg16 with the outlet delay.
-  fine_line  as fine (d_WG = 8 dp = 0.08 m) with the reflection gauges and a line of gauges every
-           0.25 m: the incident wave at the inlet, its decay and the reflection fitted to all of
-           them, against fine_dwg16 (not run yet; add it to report_decomposition's list).
   fine_dwg16_long  as fine_dwg16 over 30 periods (74 min on 2 threads, run it alone): does
            the K_D met over 10 periods hold, and the count, drift and reflection targets?
   visc_*   dp = 0.02 m, 4 m, 10 periods, 1 thread (run two at a time): the artificial viscosity
@@ -72,7 +70,7 @@ VISC = {"visc_a0.01": (0.01, 20, "shallow_water", True),
 
 
 def variant(mode):
-    if mode.endswith("_line") and mode != "fine_line":  # the same run with a line of gauges
+    if mode.endswith("_line"):  # the same run with a line of gauges
         v, threads = variant(mode[:-len("_line")])       # every 0.25 m (after the others)
         v["name"] = v["case"]["name"] = mode
         v["case"]["coupling"]["gauges_x"] += [x for x in LINE_X if x not in v["case"]["coupling"]["gauges_x"]]
@@ -105,10 +103,6 @@ def variant(mode):
         v["name"] = v["case"]["name"] = mode
         v["case"]["coupling"]["absorption"]["delay"] = {"outlet": "travel_time"}
         return v, threads
-    if mode == "fine_line":  # as fine with the reflection gauges and a line every 0.25 m
-        v = fs.variant(mode, dp=0.01, length=4.0, periods=10)
-        v["case"]["coupling"]["gauges_x"] += REFL_X + LINE_X
-        return v, 2
     if mode == "fine_dwg16_long":  # as fine_dwg16 over 30 periods, the long run's diagnostics
         v, threads = variant("fine_dwg16")
         v["name"] = v["case"]["name"] = mode
@@ -537,6 +531,16 @@ def shifting_row(out_dir, name):
             f" | {m['rms_mid']:.3f} | {k_r or '-'} |")
 
 
+def run_table(out_dir, names, k_r="K_R per window [%]"):
+    """The header and one shifting_row per run ("not run" where its files are missing)."""
+    lines = ["| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
+             f"drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | {k_r} |",
+             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for name in names:
+        lines.append(shifting_row(out_dir, name) or f"| {name} | not run | | | | | | | | | | | |")
+    return lines
+
+
 def report_shifting(out_dir, docs):
     """With and without particle shifting: fluid count, drift, K_D, reflection, spacing, cost."""
     parts = ["# Coupled empty flume with and without particle shifting", "",
@@ -548,14 +552,9 @@ def report_shifting(out_dir, docs):
              "Fluid: the fluid particle count against the start, over t ≥ 10 s (range) and at the "
              "end; drift: the largest |period mean of η − target| at any gauge [mm]; K_D and RMS "
              "η error at L/2 over the last 4 periods; K_R [%]: Mansard & Funke three-gauge "
-             "reflection in consecutive 4-period windows from t = 7.2 s (long runs only).", "",
-             "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
-             "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R per window [%] |",
-             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    for name in ("coarse_noshift", "coarse", "long_noshift", "long", "delay", "delay_out",
-                 "fine_noshift", "fine"):
-        row = shifting_row(out_dir, name)
-        parts.append(row if row else f"| {name} | not run | | | | | | | | | | | |")
+             "reflection in consecutive 4-period windows from t = 7.2 s (long runs only).", ""]
+    parts += run_table(out_dir, ("coarse_noshift", "coarse", "long_noshift", "long", "delay",
+                                 "delay_out", "fine_noshift", "fine"))
     parts += ["", "## Particle spacing at dp = 0.04 m (VTK snapshots every 4 s)", "",
               "Mid-domain fluid (x = 0.5-3.5 m, z < 0.28 m): particles per dp², mean and least "
               "nearest-neighbour distance in dp, mean (continuity) density.", "",
@@ -621,13 +620,8 @@ def report_gauge_distance(out_dir, docs):
              "[flume_shifting.md](flume_shifting.md): K_D 1.031, 0.986, 0.943, 0.949, 0.924, "
              "RMS 0.032 H. fine_dwg16_delay_out: the same with the outlet's absorption delay "
              "(`{\"outlet\": \"travel_time\"}`). Discussion in "
-             "docs/validation/open_boundaries.md.", "",
-             "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
-             "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R 7.2–12 s [%] |",
-             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    for name in ("fine_dwg16", "fine_dwg16_delay_out"):  # the second: with the outlet delay
-        row = shifting_row(out_dir, name)
-        parts.append(row if row else f"| {name} | not run | | | | | | | | | | | |")
+             "docs/validation/open_boundaries.md.", ""]
+    parts += run_table(out_dir, ("fine_dwg16", "fine_dwg16_delay_out"), "K_R 7.2–12 s [%]")
     path = os.path.join(out_dir, "fine_dwg16", "gauges.csv")
     if os.path.exists(path):
         t_end = float(rows_of(path)[-1]["t_wg"])
@@ -657,22 +651,14 @@ def report_gauge_distance(out_dir, docs):
               "t ≈ 26 s on); on the runs still at hand the fix moved K_R by −0.7 … +0.2 % "
               "(this table: before 2.6, 4.7, 2.9, 2.8, 2.9, 3.6; fine_dwg16 3.0 → 3.2, "
               "fine_dwg16_delay_out 5.0 → 4.3); that run's files are gone, so its figures stay "
-              "as computed.", "",
-              "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
-              "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R per window [%] |",
-              "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    row = shifting_row(out_dir, "long_delay_out")
-    parts.append(row if row else "| long_delay_out | not run | | | | | | | | | | | |")
+              "as computed.", ""]
+    parts += run_table(out_dir, ("long_delay_out",))
     parts += ["", "## dp = H/10 with the gauges at 0.16 m over 30 periods", "",
               "Mode fine_dwg16_long: fine_dwg16 run on to 30 periods (2 threads, alone on the "
               "machine). The first table's columns (K_D, RMS over the last 4 periods; K_R in every "
               "4-period window from t = 7.2 s), then K_D (zero-up-crossing heights, measured / "
-              "target) in every 4-period window.", "",
-              "| run | t reached [s] | wall [s] | fluid for t ≥ 10 s [%] | fluid at the end [%] | "
-              "drift [mm] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | RMS / H | K_R per window [%] |",
-              "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
-    row = shifting_row(out_dir, "fine_dwg16_long")
-    parts.append(row if row else "| fine_dwg16_long | not run | | | | | | | | | | | |")
+              "target) in every 4-period window.", ""]
+    parts += run_table(out_dir, ("fine_dwg16_long",))
     path = os.path.join(out_dir, "fine_dwg16_long", "gauges.csv")
     if os.path.exists(path):
         parts += ["", "| window from t [s] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out |",
