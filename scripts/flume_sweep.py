@@ -60,8 +60,14 @@ def run(v, out_dir, threads=1, log_level="warn"):
     if os.path.exists(port_file):
         os.remove(port_file)
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    source = []  # the broker's default wave unless the variant names a source spec
+    if v.get("source"):
+        with open(os.path.join(d, "source.json"), "w") as f:
+            json.dump(v["source"], f, indent=1)
+        source = ["--source", "@" + os.path.join(d, "source.json")]
     broker = subprocess.Popen([os.path.join(BUILD, "server/wavebroker"), "--port", "0", "--port-file",
-                               port_file, "--record", os.path.join(d, "broker.h5"), "--log-level", "info"],
+                               port_file, "--record", os.path.join(d, "broker.h5"), "--log-level", "info"]
+                              + source,
                               stdout=open(os.path.join(d, "broker.log"), "w"), stderr=subprocess.STDOUT)
     for _ in range(100):
         if os.path.exists(port_file) and open(port_file).read().strip():
@@ -77,6 +83,7 @@ def run(v, out_dir, threads=1, log_level="warn"):
     broker.wait()
     v = dict(v)
     v.pop("case")
+    v.pop("source", None)
     v["rc"], v["wall"] = rc, wall
     if rc == 0 and v.get("metrics", True):
         v.update(metrics(os.path.join(d, "gauges.csv"), None))

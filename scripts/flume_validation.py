@@ -16,6 +16,10 @@
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
   *_line   any mode with a line of gauges every 0.25 m added (for --report-decomposition;
            fine_line, d_WG = 8 dp at dp = 0.01 m against fine_dwg16_line, is not run yet).
+  *_vtk    any mode with a particle snapshot every T/24 (scripts/flume_mean_flow.py).
+  *_mt     any mode with the broker's Stokes-5 wave at zero mass transport (a return current
+           -M/d) instead of its default zero Eulerian current.
+  *_halfH  any mode with the broker's Stokes-5 wave at H / 2 = 0.05 m.
   *_noshift  speed, fine, long without particle shifting (the example's physics before
            2026-12-21), the baselines of the shifting report.
   coarse, coarse_noshift  dp = 0.04 m, 4 m, 30 periods, 1 thread, with and without shifting:
@@ -74,6 +78,22 @@ def variant(mode):
         v, threads = variant(mode[:-len("_line")])       # every 0.25 m (after the others)
         v["name"] = v["case"]["name"] = mode
         v["case"]["coupling"]["gauges_x"] += [x for x in LINE_X if x not in v["case"]["coupling"]["gauges_x"]]
+        return v, threads
+    if mode.endswith("_vtk"):  # the same run with a particle snapshot 24 times a period
+        v, threads = variant(mode[:-len("_vtk")])     # (for scripts/flume_mean_flow.py)
+        v["name"] = v["case"]["name"] = mode
+        v["case"]["output"]["vtk_every"] = T / 24
+        return v, threads
+    if mode.endswith("_mt"):  # the same run with the broker's Stokes-5 wave at zero mass
+        v, threads = variant(mode[:-len("_mt")])      # transport (a return current) instead
+        v["name"] = v["case"]["name"] = mode         # of zero Eulerian current
+        v["source"] = {"kind": "stokes5", "H": H, "T": T, "ramp_periods": 2,
+                       "current": "mass_transport"}
+        return v, threads
+    if mode.endswith("_halfH"):  # the same run with the broker's Stokes-5 wave at H / 2
+        v, threads = variant(mode[:-len("_halfH")])   # (does the inlet's mean flow scale
+        v["name"] = v["case"]["name"] = mode         # with H or with H^2?)
+        v["source"] = {"kind": "stokes5", "H": H / 2, "T": T, "ramp_periods": 2}
         return v, threads
     if mode.endswith("_noshift"):  # the same run without particle shifting
         v, threads = variant(mode[:-len("_noshift")])
@@ -203,7 +223,6 @@ def main():
         if "FLUME_PERIODS" in os.environ:  # a shorter (or longer) run of the same mode
             v["case"]["time"]["t_end"] = int(os.environ["FLUME_PERIODS"]) * T
         r = fs.run(v, out_dir, threads=threads, log_level="info")
-        r["threads"] = threads
         r["threads"] = threads
         with open(os.path.join(out_dir, mode + ".json"), "w") as f:
             json.dump(r, f, indent=1)
