@@ -128,7 +128,9 @@ def report(prefix, run_dirs):
              f"velocity in {DX} m × {DZ} m cells below the trough (period mean of the cell's particle "
              "mean), at the bed (z 0–0.04 m), mid-depth (0.16–0.20 m) and the highest cell under the "
              "trough, in mm/s, against the source's ū₁ (irrotational: the same at every depth); "
-             "level, the period-mean water level from the bins' volume [mm], mean over the domain.", ""]
+             "level, the period-mean water level from the bins' volume [mm], mean over the domain. "
+             "Each section is one run, named by its flume_validation.py mode (run with "
+             "FLUME_PERIODS set to the table's last period).", ""]
     fig_data = {}
     for d in run_dirs:
         name = os.path.basename(d.rstrip("/"))
@@ -136,7 +138,8 @@ def report(prefix, run_dirs):
         q_theory = ubar2 * depth
         means, nx, nz = period_means(d)
         xc = (np.arange(nx) + 0.5) * DX
-        cols = [k for k in range(nx) if min(abs(xc[k] - c) for c in (0.375, 1.125, 2.125, 3.125, 3.625)) < 1e-9]
+        cols = [k for k in range(nx)
+                if min(abs(xc[k] - c) for c in (0.375, 1.125, 2.125, 3.125, 3.625)) < 1e-9]
         mid = int(np.argmin(abs(xc - 2.125)))
         parts += [f"## {name}", "",
                   f"Source: ū₁ = {1e3 * ubar1:.1f} mm/s, ū₂ = {1e3 * ubar2:.1f} mm/s, "
