@@ -73,34 +73,44 @@ VISC = {"visc_a0.01": (0.01, 20, "shallow_water", True),
         "visc_a0.005_dbc": (0.005, 20, "shallow_water", False)}
 
 
+def stokes5(**changes):
+    """The broker's default wave (Stokes 5th, H = 0.1 m, T = 1.2 s, two-period ramp) as a source
+    spec, with some of its keys changed."""
+    return dict({"kind": "stokes5", "H": H, "T": T, "ramp_periods": 2}, **changes)
+
+
+def add_line(v):  # a line of gauges every 0.25 m (after the others)
+    v["case"]["coupling"]["gauges_x"] += [x for x in LINE_X if x not in v["case"]["coupling"]["gauges_x"]]
+
+
+def add_vtk(v):  # a particle snapshot 24 times a period (for scripts/flume_mean_flow.py)
+    v["case"]["output"]["vtk_every"] = T / 24
+
+
+def zero_mass_transport(v):  # a return current instead of zero Eulerian current
+    v["source"] = stokes5(current="mass_transport")
+
+
+def half_height(v):  # does the inlet's mean flow scale with H or with H^2?
+    v["source"] = stokes5(H=H / 2)
+
+
+def no_shifting(v):
+    v["case"]["physics"]["shifting"] = 0
+
+
+# "<mode><suffix>": the mode's run with one change (suffixes stack, the last applied last)
+SUFFIXES = {"_line": add_line, "_vtk": add_vtk, "_mt": zero_mass_transport, "_halfH": half_height,
+            "_noshift": no_shifting}
+
+
 def variant(mode):
-    if mode.endswith("_line"):  # the same run with a line of gauges
-        v, threads = variant(mode[:-len("_line")])       # every 0.25 m (after the others)
-        v["name"] = v["case"]["name"] = mode
-        v["case"]["coupling"]["gauges_x"] += [x for x in LINE_X if x not in v["case"]["coupling"]["gauges_x"]]
-        return v, threads
-    if mode.endswith("_vtk"):  # the same run with a particle snapshot 24 times a period
-        v, threads = variant(mode[:-len("_vtk")])     # (for scripts/flume_mean_flow.py)
-        v["name"] = v["case"]["name"] = mode
-        v["case"]["output"]["vtk_every"] = T / 24
-        return v, threads
-    if mode.endswith("_mt"):  # the same run with the broker's Stokes-5 wave at zero mass
-        v, threads = variant(mode[:-len("_mt")])      # transport (a return current) instead
-        v["name"] = v["case"]["name"] = mode         # of zero Eulerian current
-        v["source"] = {"kind": "stokes5", "H": H, "T": T, "ramp_periods": 2,
-                       "current": "mass_transport"}
-        return v, threads
-    if mode.endswith("_halfH"):  # the same run with the broker's Stokes-5 wave at H / 2
-        v, threads = variant(mode[:-len("_halfH")])   # (does the inlet's mean flow scale
-        v["name"] = v["case"]["name"] = mode         # with H or with H^2?)
-        v["source"] = {"kind": "stokes5", "H": H / 2, "T": T, "ramp_periods": 2}
-        return v, threads
-    if mode.endswith("_noshift"):  # the same run without particle shifting
-        v, threads = variant(mode[:-len("_noshift")])
-        v["name"] = mode
-        v["case"]["name"] = mode
-        v["case"]["physics"]["shifting"] = 0
-        return v, threads
+    for suffix, change in SUFFIXES.items():
+        if mode.endswith(suffix):
+            v, threads = variant(mode[:-len(suffix)])
+            v["name"] = v["case"]["name"] = mode
+            change(v)
+            return v, threads
     if mode in ("coarse", "coarse_tfs1.5"):
         v = fs.variant(mode, dp=0.04, length=4.0, periods=30 if mode == "coarse" else 10)
         v["case"]["output"].update(vtk_every=2.0, diagnostics_every=0.05)
