@@ -99,6 +99,13 @@ def heights(ts, xs):
     return hs
 
 
+def kd_ratio(measured, target):
+    """K_D: the mean zero-up-crossing wave height of `measured` over that of `target` (NaN when
+    either has no whole wave)."""
+    hm, ht = heights(None, measured), heights(None, target)
+    return (sum(hm) / len(hm)) / (sum(ht) / len(ht)) if hm and ht else float("nan")
+
+
 def metrics(path, _):
     rows = list(csv.DictReader(open(path)))
     t_end = float(rows[-1]["t_wg"])
@@ -111,8 +118,7 @@ def metrics(path, _):
         if any(math.isnan(x) for x in m):
             kd[g] = float("nan")
             continue
-        hm, ht = heights(None, m), heights(None, t)
-        kd[g] = (sum(hm) / len(hm)) / (sum(ht) / len(ht)) if hm and ht else float("nan")
+        kd[g] = kd_ratio(m, t)
     err = [float(r["eta_G2"]) - float(r["target_G2"]) for r in rows]
     out["kd"] = kd
     vals = [x for x in kd.values() if not math.isnan(x)]

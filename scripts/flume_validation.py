@@ -693,11 +693,10 @@ def report_gauge_distance(out_dir, docs):
         parts += ["", "| window from t [s] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out |",
                   "|---:|---:|---:|---:|---:|---:|"]
         for w in windows(rows_of(path), 7.2, 4 * T):
-            kd = []
-            for g in ("WG_in", "G1", "G2", "G3", "WG_out"):
-                hm, ht = fs.heights(None, column(w, "eta_" + g)), fs.heights(None, column(w, "target_" + g))
-                kd.append(f"{(sum(hm) / len(hm)) / (sum(ht) / len(ht)):.3f}" if hm and ht else "-")
-            parts.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(kd) + " |")
+            kd = [fs.kd_ratio(column(w, "eta_" + g), column(w, "target_" + g))
+                  for g in ("WG_in", "G1", "G2", "G3", "WG_out")]
+            parts.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(
+                "-" if math.isnan(k) else f"{k:.3f}" for k in kd) + " |")
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)

@@ -22,7 +22,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from flume_sweep import heights  # noqa: E402
+from flume_sweep import kd_ratio  # noqa: E402
 from run_selection import selected  # noqa: E402
 
 BUILD = os.environ.get("WAVEBROKER_BUILD", os.path.join(ROOT, "build"))
@@ -71,8 +71,7 @@ def measure(d, T, H):
     for g in ("WG_in", "G1", "G2", "G3", "WG_out"):
         m = [float(r["eta_" + g]) for r in rows]
         t = [float(r["target_" + g]) for r in rows]
-        hm, ht = heights(None, m), heights(None, t)
-        kd[g] = (sum(hm) / len(hm)) / (sum(ht) / len(ht)) if hm and ht and not any(map(math.isnan, m)) else math.nan
+        kd[g] = math.nan if any(map(math.isnan, m)) else kd_ratio(m, t)
     err = [float(r["eta_G2"]) - float(r["target_G2"]) for r in rows]
     return {"t_end": t_end, "kd": kd, "rms_mid": math.sqrt(sum(e * e for e in err) / len(err)) / H}
 
