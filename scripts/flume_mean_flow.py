@@ -22,9 +22,8 @@ Usage: /usr/bin/python3 scripts/flume_mean_flow.py REPORT RUN_DIR [RUN_DIR ...]
   OUT/fine_dwg16_line_vtk
   writes REPORT.md (one table per run) and REPORT.png (u_E profiles at x = 1, 2, 3 m)
   RUN_DIR: a flume_validation.py run with particles_*.vtu (e.g. long_delay_out_line_vtk);
-  its broker.log gives the source's ubar1, ubar2 and trough. Needs python3-numpy, -matplotlib.
+  its client.log gives the source's ubar1, ubar2 and trough. Needs python3-numpy, -matplotlib.
 """
-import glob
 import json
 import os
 import re
@@ -33,7 +32,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from flume_validation import read_vtu  # noqa: E402
+from flume_validation import read_vtu, snapshots, source_description  # noqa: E402
 
 T, RHO0 = 1.2, 1000.0
 DX, DZ = 0.25, 0.04
@@ -41,12 +40,8 @@ PROFILE_X = (1.0, 2.0, 3.0)  # left edges of the bins whose u_E profiles are dra
 
 
 def source_of(run_dir):
-    """ubar1, ubar2, trough [m/s, m/s, m] from the broker's hello line."""
-    text = open(os.path.join(run_dir, "broker.log")).read()
-    m = re.search(r'hello from .*?source (\{.*\})', text)
-    if not m:
-        raise SystemExit(f"{run_dir}/broker.log: no hello line with the source")
-    s = json.loads(m.group(1))
+    """ubar1, ubar2, trough, depth [m/s, m/s, m, m] of the run's wave source."""
+    s = source_description(run_dir)
     return s["ubar1"], s["ubar2"], -s["trough"], s["depth"]
 
 
@@ -59,8 +54,8 @@ def period_means(run_dir):
     nx = int(round(length / DX))
     nz = int((depth - trough) // DZ)
     sums = {}
-    for path in sorted(glob.glob(os.path.join(run_dir, "particles_*.vtu"))):
-        t, a = read_vtu(path)
+    for t, path in snapshots(run_dir):
+        _, a = read_vtu(path)
         n = int(np.floor(t / T + 1e-9))
         fluid = a["kind"] == 0
         x, z = a["Points"][fluid, 0] - x0, a["Points"][fluid, 2]
@@ -90,10 +85,10 @@ def inlet_field(run_dir, t0, t1, dx=0.05, x_lo=-0.1, x_hi=0.5, dz=DZ, z_hi=0.44)
     counts only while it is wet), and the number of snapshots."""
     nx, nz = int(round((x_hi - x_lo) / dx)), int(round(z_hi / dz))
     u, w, cnt, snaps = np.zeros((nx, nz)), np.zeros((nx, nz)), np.zeros((nx, nz)), 0
-    for path in sorted(glob.glob(os.path.join(run_dir, "particles_*.vtu"))):
-        t, a = read_vtu(path)
+    for t, path in snapshots(run_dir):
         if not t0 - 1e-9 <= t < t1 - 1e-9:
-            continue
+            continue  # not read: the window is a few periods of the run
+        _, a = read_vtu(path)
         snaps += 1
         x, z, k = a["Points"][:, 0], a["Points"][:, 2], a["kind"]
         m = ((k == 0) | (k == 2)) & (x >= x_lo) & (x < x_hi) & (z >= 0) & (z < z_hi)

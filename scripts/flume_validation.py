@@ -295,9 +295,26 @@ def windows(rows, t0, length):
     return out
 
 
+def source_description(run_dir):
+    """The broker's description of the session's wave source (JSON: wavelength, trough, ubar1,
+    ubar2, depth, ...), as the client logs it when it connects."""
+    text = open(os.path.join(run_dir, "client.log")).read()
+    m = re.search(r"coupled: session .*? source (\{)", text)
+    if not m:
+        raise SystemExit(f"{run_dir}/client.log: no line with the session's source")
+    return json.JSONDecoder().raw_decode(text, m.start(1))[0]
+
+
 def source_wavelength(run_dir):
-    m = re.search(r'"wavelength":([0-9.eE+-]+)', open(os.path.join(run_dir, "client.log")).read())
-    return float(m.group(1))
+    return source_description(run_dir)["wavelength"]
+
+
+def snapshots(run_dir):
+    """(t, path) of every particle snapshot, in time order, from the run's particles.pvd (so
+    a caller can skip files by time without reading them)."""
+    text = open(os.path.join(run_dir, "particles.pvd")).read()
+    return [(float(t), os.path.join(run_dir, f))
+            for t, f in re.findall(r'<DataSet timestep="([^"]+)"[^>]* file="([^"]+)"', text)]
 
 
 def reflection(rows, t0, wavelength, span=4):
@@ -518,10 +535,10 @@ def spacing_rows(run_dir, dp, every=4.0):
     mean and least nearest-neighbour distance of the fluid there [dp], and their density."""
     from scipy.spatial import cKDTree
     rows = []
-    for path in sorted(glob.glob(os.path.join(run_dir, "particles_*.vtu"))):
-        t, a = read_vtu(path)
-        if rows and t < rows[-1][0] + every - 1e-6:
+    for t_file, path in snapshots(run_dir):
+        if rows and t_file < rows[-1][0] + every - 1e-6:
             continue
+        t, a = read_vtu(path)
         xz = a["Points"][:, [0, 2]]
         fluid = xz[a["kind"] == 0]
         mid = (fluid[:, 0] > 0.5) & (fluid[:, 0] < 3.5) & (fluid[:, 1] < 0.28)
