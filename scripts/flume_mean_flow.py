@@ -26,7 +26,6 @@ Usage: /usr/bin/python3 scripts/flume_mean_flow.py REPORT RUN_DIR [RUN_DIR ...]
 """
 import json
 import os
-import re
 import sys
 
 import numpy as np
