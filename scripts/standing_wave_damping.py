@@ -176,9 +176,10 @@ def report(out_dir, docs):
               f"{t_flume:.2f} s these keep {keep(f['dp0.02_l4']['gamma']):.3f}, "
               f"{keep(f['dp0.02_l4_shift']['gamma']):.3f}, {keep(f['dp0.02_l4_a0.05']['gamma']):.3f} "
               f"and {keep(f['dp0.02_l4_a0.05_shift']['gamma']):.3f} of the height (walls "
-              f"included). The coupled flume's incident wave decays at μ ≈ 0.045 1/m, γ = μ c_g ≈ "
-              f"0.053 1/s once the wave has run for 10 periods (docs/validation/flume_decomposition.md), "
-              f"{0.053 / f['dp0.02_l4_shift']['gamma']:.1f} × this tank's with its walls and "
+              f"included). The coupled flume's incident wave decays at μ ≈ 0.040 1/m, γ = μ c_g ≈ "
+              f"0.047 1/s once the wave has run for 10 periods (a line of 18 gauges, periods 11–14, "
+              f"dp = 0.02 and 0.01 m; docs/validation/open_boundaries.md), "
+              f"{0.047 / f['dp0.02_l4_shift']['gamma']:.1f} × this tank's with its walls and "
               f"shifting: the amplitude does not explain it, shifting adds "
               f"{f['dp0.02_l4_shift']['gamma'] - f['dp0.02_l4']['gamma']:.4f} 1/s at a = 0.02 m."]
     with open(docs + ".md", "w") as out:
