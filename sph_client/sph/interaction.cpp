@@ -37,6 +37,12 @@ void update_pressure(Particles<D>& P, const TaitEos& eos) {
   }
 }
 
+namespace {
+
+bool is_buffer(ParticleKind k) { return k == ParticleKind::inlet || k == ParticleKind::outlet; }
+
+}  // namespace
+
 template <int D>
 ParticleRates<D> particle_rates(const Particles<D>& P, const CellList<D>& cells,
                                 const InteractionParams<D>& prm, std::size_t a) {
@@ -65,6 +71,7 @@ ParticleRates<D> particle_rates(const Particles<D>& P, const CellList<D>& cells,
   cells.for_each_neighbour(a, kernel.support(), [&](std::size_t b, const Vec<D>& r_ab, double r) {
     const bool fluid_b = P.kind[b] == ParticleKind::fluid;
     if (!fluid_a && !fluid_b) return;  // boundary-boundary pairs do not interact
+    const bool fluid_like_b = fluid_b || is_buffer(P.kind[b]);  // a fluid-buffer pair: fluid-fluid
     const double m_b = P.mass[b];
     const double rho_b = P.rho[b];
     const double r2 = r_ab.squaredNorm();
@@ -77,13 +84,13 @@ ParticleRates<D> particle_rates(const Particles<D>& P, const CellList<D>& cells,
     if (!fluid_a && !body_a) return;
 
     const double c = mean_c ? 0.5 * (c_a + eos.sound_speed(rho_b)) : eos.c0;
-    const double Pi = (fluid_a && fluid_b ? prm.viscosity : visc_bound)
+    const double Pi = (fluid_a && fluid_like_b ? prm.viscosity : visc_bound)
                           .Pi(vr, r2, h, c, 0.5 * (rho_a + rho_b));
     const double bracket = MomentumEquation::pressure_term(p_a, rho_a, P.p[b], rho_b) + Pi;
     out.acc += MomentumEquation::pair<D>(m_b, bracket, grad_W);  // eqs. (5), (6)
     if (!fluid_a) return;  // a body particle: the pressure and viscosity of its fluid neighbours
 
-    if (!fluid_b) {
+    if (!fluid_like_b) {
       boundary_neighbour = true;
       return;
     }
@@ -128,7 +135,8 @@ constexpr std::uint32_t kBlockRows = 4;
 // Candidates per batch of the pair loop's distance filter.
 constexpr int kBatch = 64;
 // InteractionWorkspace::fluid: the particle's role in the pair loop.
-constexpr std::uint8_t kBoundaryRole = 0, kFluidRole = 1, kBodyRole = 2;
+// kBufferRole: an open-boundary buffer particle, a fluid neighbour's fluid-fluid partner.
+constexpr std::uint8_t kBoundaryRole = 0, kFluidRole = 1, kBodyRole = 2, kBufferRole = 3;
 
 enum class Ddt { none, molteni_colagrossi, fourtakas8, fourtakas16, fourtakas_pow };
 
@@ -193,6 +201,8 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
             const double r2 = rab.squaredNorm();
             const bool fb = fl[b] == kFluidRole;
             if (!fa && !fb) return;  // boundary-boundary pairs do not interact
+            // fluid-fluid or fluid-buffer (the buffer particle's own terms are discarded)
+            const bool both_fluid = (fa || fl[a] == kBufferRole) && (fb || fl[b] == kBufferRole);
             const double r = std::sqrt(r2);
             const double s = 1.0 - r * k.inv_2h;
             const double F = k.F0 * (s * s * s);  // nabla_a W_ab = F r_ab = -nabla_b W_ba
@@ -211,11 +221,11 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
               divr[b] -= V_a * fr2;
             }
             // eq. (6): Pi_ab > 0 only for approaching pairs (vis < 0)
-            const double visc = (fa && fb) ? k.visc_ff : k.visc_fb;
+            const double visc = both_fluid ? k.visc_ff : k.visc_fb;
             const double c_ab = kMeanC ? c_a + cs[b] : 1.0;
             const double Pi = visc * c_ab * std::min(vis, 0.0) / (rho_a + rho[b]);
             const double f = (pr_a + pr[b] + Pi) * F;  // eq. (5): the bracket times F
-            if (fa && fb) {
+            if (both_fluid) {
               acc_a -= (m[b] * f) * rab;
               acc[b] += (m_a * f) * rab;
               if constexpr (kDdt != Ddt::none) {  // eq. (9): psi_ab and psi_ba
@@ -379,6 +389,7 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
       if (mean_c) ws.c[s] = eos.sound_speed(rho);
       ws.fluid[s] = P.kind[i] == ParticleKind::fluid  ? kFluidRole
                     : P.kind[i] == ParticleKind::body ? kBodyRole
+                    : is_buffer(P.kind[i])            ? kBufferRole
                                                       : kBoundaryRole;
       ws.acc[s].setZero();
       ws.drho[s] = 0.0;

@@ -25,6 +25,17 @@
 // force on the body (DualSPHysics' floating particles, note section 3). Boundary-boundary pairs
 // do not interact.
 //
+// Open-boundary buffer particles (inlet, outlet) stand for fluid, so for their fluid neighbours
+// a fluid-buffer pair is a fluid-fluid pair: the fluid's viscosity alpha (not
+// visco_bound_factor), the delta-SPH term (9) with the buffer particle's density, and the buffer
+// particle does not count as a boundary neighbour for DeltaSph::NearBoundary. This is how
+// DualSPHysics treats its inout particles (fluid with a zone code, their own rates discarded).
+// The buffer particle's own rates stay those of a boundary particle (acc 0; its velocity and
+// density are imposed, open_boundary.hpp). Treating the pair as fluid-boundary (no delta-SPH in
+// a strip 2h wide along each threshold, no viscosity across it) drove a circulation at the inlet
+// of the coupled flume and doubled the wave's decay along it (docs/validation/open_boundaries.md,
+// 2026-12-22).
+//
 // The equations are the small structs below; the one loop over particles (with its
 // `#pragma omp parallel for`) is in compute_rates / update_pressure (STYLE.md habit 2).
 //
@@ -255,7 +266,7 @@ struct InteractionParams {
   double h = 0.0;              ///< smoothing length [m]; the interaction radius is 2h
   MonaghanViscosity viscosity;
   /// Multiplies alpha for fluid-boundary pairs (DualSPHysics' ViscoBoundFactor; its wave
-  /// examples use 0) [-].
+  /// examples use 0); fluid-buffer pairs use alpha itself (see the top of this file) [-].
   double visco_bound_factor = 1.0;
   ViscositySoundSpeed visc_sound_speed = ViscositySoundSpeed::reference_c0;
   DeltaSph delta_sph;
@@ -317,7 +328,7 @@ class InteractionWorkspace {
   std::vector<Vec<D>> acc;       ///< sum of the pair terms of eq. (5) [m/s^2]
   std::vector<double> drho;      ///< sum of eq. (7) [kg/(m^3 s)]
   std::vector<double> ddt;       ///< sum of eq. (9) [kg/(m^3 s)]
-  std::vector<std::uint8_t> near_boundary;  ///< fluid particle with a boundary neighbour
+  std::vector<std::uint8_t> near_boundary;  ///< fluid particle with a boundary neighbour (not buffer)
   std::vector<Vec<D>> grad_c;    ///< Rates::grad_c (only with InteractionParams::concentration)
   std::vector<double> div_r;     ///< Rates::div_r (likewise)
   /// The non-empty blocks of cells of each colour (CellList::colour_blocks).

@@ -53,11 +53,12 @@
 // - Motion (integrators.hpp): inlet/outlet particles move with their own (imposed) velocity,
 //   x += dt v, their velocity and density are left alone by both schemes (DualSPHysics'
 //   "restore data of inout particles"); they are set here, between steps. In the interaction
-//   (interaction.hpp) they are boundary-kind neighbours, unchanged: the fluid sees their
-//   pressure p(rho) in eq. (5), their velocity in eqs. (6) and (7); their own rates are unused.
-//   Consequence (not DualSPHysics', where inout particles interact as fluid): fluid-buffer pairs
-//   use visco_bound_factor and no delta-SPH term (DeltaSph::NearBoundary applies near a zone as
-//   near a wall).
+//   (interaction.hpp) a fluid-buffer pair is a fluid-fluid pair, as DualSPHysics' inout
+//   particles interact as fluid: the fluid sees their pressure p(rho) in eq. (5), their velocity
+//   in eqs. (6) and (7), their density in the delta-SPH term (9), with the fluid's viscosity and
+//   no near-boundary rule; their own rates are unused. (Until 2026-12-22 they were boundary-kind
+//   neighbours, without delta-SPH in a strip 2h wide along each threshold and without viscosity
+//   across it: that drove a circulation at the inlet, docs/validation/open_boundaries.md.)
 // - The lattice of the refill is fixed in space (buffer_zone.hpp), not moving with the buffer:
 //   a moving row passes the fixed sites; a missing particle is refilled when its gap passes
 //   within dp - hole_radius of a site (0.2 dp by default), so a hole is filled within

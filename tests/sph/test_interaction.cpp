@@ -125,6 +125,9 @@ Rates<D> brute_force(const Particles<D>& P, const InteractionParams<D>& prm) {
       if (!(rab.squaredNorm() < 4.0 * prm.h * prm.h)) continue;
       const bool fb = P.kind[b] == ParticleKind::fluid;
       if (!fa && !fb) continue;
+      // a buffer neighbour (inlet, outlet) counts as fluid for a fluid particle
+      const bool fb_like =
+          fb || P.kind[b] == ParticleKind::inlet || P.kind[b] == ParticleKind::outlet;
       const double r = rab.norm();
       const Vec<D> g = W.grad(rab, r);
       const Vec<D> vab = P.vel[a] - P.vel[b];
@@ -133,12 +136,12 @@ Rates<D> brute_force(const Particles<D>& P, const InteractionParams<D>& prm) {
       out.drho[a] += P.mass[b] * vab.dot(g);
       if (!fa) continue;
       MonaghanViscosity visc = prm.viscosity;
-      if (!fb) visc.alpha *= prm.visco_bound_factor;
+      if (!fb_like) visc.alpha *= prm.visco_bound_factor;
       const double Pi =
           visc.Pi(vab.dot(rab), rab.squaredNorm(), prm.h, prm.eos.c0, 0.5 * (P.rho[a] + P.rho[b]));
       out.acc[a] -= P.mass[b] *
                     (P.p[a] / (P.rho[a] * P.rho[a]) + P.p[b] / (P.rho[b] * P.rho[b]) + Pi) * g;
-      if (!fb) {
+      if (!fb_like) {
         near_wall = true;
         continue;
       }
@@ -547,6 +550,16 @@ Particles<2> wall_case(unsigned seed) {
   return P;
 }
 
+// The fluid of wall_case in columns x < 4.5 dp as inlet and x > 19.5 dp as outlet buffer
+// particles (open_boundary.hpp), as next to a zone's threshold.
+void mark_buffers(Particles<2>& P) {
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    if (P.kind[a] != ParticleKind::fluid) continue;
+    if (P.pos[a][0] < 4.5 * kDp) P.kind[a] = ParticleKind::inlet;
+    if (P.pos[a][0] > 19.5 * kDp) P.kind[a] = ParticleKind::outlet;
+  }
+}
+
 // Body particles (rigid_body.hpp) get the pair terms of their fluid neighbours: without gravity
 // the fluid's momentum change and the bodies' sum of m a cancel to round-off, so the force
 // rigid_body.hpp sums is the reaction of what the body does to the fluid.
@@ -621,8 +634,63 @@ TEST(Interaction, WallParticlesFollowContinuityAndDoNotAccelerate) {
   EXPECT_EQ(r.drho[idx(6, 0, 20)], 0.0);
 }
 
+// A fluid-buffer pair is a fluid-fluid pair for the fluid particle (interaction.hpp): with
+// visco_bound_factor 0 and delta-SPH off for particles near a boundary, the fluid's rates next to
+// buffer particles are those it has when the same particles are fluid, to round-off; the buffer
+// particles themselves do not accelerate. Next to walls the rule does not apply (the check that
+// the case discriminates).
+TEST(Interaction, FluidBufferPairsAreFluidFluidPairs) {
+  Particles<2> fluid = wall_case(23);
+  Particles<2> P = fluid;
+  mark_buffers(P);
+  auto prm = params<2>(0.2, true);
+  prm.visco_bound_factor = 0.0;
+  prm.delta_sph.form = DeltaSph::Form::fourtakas;
+  prm.delta_sph.near_boundary = DeltaSph::NearBoundary::off_for_particle;
+  update_pressure(P, prm.eos);
+  update_pressure(fluid, prm.eos);
+  const Rates<2> r = rates_of(P, prm), f = rates_of(fluid, prm);
+  double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0;
+  std::size_t next_to_buffer = 0, buffers = 0;
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    if (P.kind[a] == ParticleKind::inlet || P.kind[a] == ParticleKind::outlet) {
+      EXPECT_EQ(r.acc[a], Vec<2>::Zero()) << a;
+      ++buffers;
+    }
+    if (P.kind[a] != ParticleKind::fluid) continue;
+    const double x = P.pos[a][0];
+    next_to_buffer += (x < 4.5 * kDp + 2 * kH || x > 19.5 * kDp - 2 * kH) ? 1 : 0;
+    acc_err = std::max(acc_err, (r.acc[a] - f.acc[a]).norm());
+    drho_err = std::max(drho_err, std::abs(r.drho[a] - f.drho[a]));
+    acc_scale = std::max(acc_scale, f.acc[a].norm());
+    drho_scale = std::max(drho_scale, std::abs(f.drho[a]));
+  }
+  std::printf("fluid next to buffers: %zu particles (%zu buffer), max |d acc| %.2e of %.3g, "
+              "max |d drho| %.2e of %.3g\n", next_to_buffer, buffers, acc_err, acc_scale,
+              drho_err, drho_scale);
+  EXPECT_GT(next_to_buffer, 100u);
+  EXPECT_GT(buffers, 100u);
+  EXPECT_LT(acc_err, 1e-12 * acc_scale);
+  EXPECT_LT(drho_err, 1e-12 * drho_scale);
+  // Walls are not fluid: turning the bed to fluid changes the rates of the fluid above it
+  // (viscosity of approaching pairs, and delta-SPH switched on).
+  Particles<2> no_walls = fluid;
+  for (auto& k : no_walls.kind) k = ParticleKind::fluid;
+  update_pressure(no_walls, prm.eos);
+  const Rates<2> nw = rates_of(no_walls, prm);
+  double acc_wall = 0.0, drho_wall = 0.0;
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    if (fluid.kind[a] != ParticleKind::fluid) continue;
+    acc_wall = std::max(acc_wall, (nw.acc[a] - f.acc[a]).norm());
+    drho_wall = std::max(drho_wall, std::abs(nw.drho[a] - f.drho[a]));
+  }
+  EXPECT_GT(acc_wall, 1e-3 * acc_scale);
+  EXPECT_GT(drho_wall, 1e-2 * drho_scale);
+}
+
 TEST(Interaction, MatchesBruteForceOracle) {
   Particles<2> P = wall_case(11);
+  mark_buffers(P);
   auto prm = params<2>(0.2, true);
   prm.visco_bound_factor = 0.5;
   update_pressure(P, prm.eos);
@@ -731,6 +799,7 @@ void expect_symmetric_matches_gather(const Particles<D>& P0, InteractionParams<D
 
 TEST(Interaction, SymmetricPairLoopMatchesTheGatherForm) {
   Particles<2> P = wall_case(15);
+  mark_buffers(P);
   for (std::size_t a = 0; a < P.size(); ++a) {  // part of the bed is a (moving) body
     if (P.kind[a] == ParticleKind::wall && P.pos[a][0] > 14.5 * kDp) P.kind[a] = ParticleKind::body;
   }
