@@ -273,8 +273,10 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
     EXPECT_NE(line.find("lost 0, left the domain 0"), std::string::npos) << line;
   }
   EXPECT_EQ(balances, 4u) << text;  // t = 1.2, 2.4, 3.6, 4.8 s
-  // Tolerances: measured 0.108 H at WG_in, 0.062 H at x = 1 m, 0.061 H at WG_out with shifting
-  // (the example's physics; without it 0.108, 0.055, 0.065; with alpha = 0.01 and the bed's wall
+  // Tolerances: measured 0.098 H at WG_in, 0.061 H at x = 1 m, 0.071 H at WG_out with shifting
+  // and fluid-buffer pairs as fluid-fluid ones (the example's physics; before 2026-12-22, with
+  // those pairs as fluid-boundary ones, 0.108, 0.062, 0.061; without shifting 0.108, 0.055,
+  // 0.065; with alpha = 0.01 and the bed's wall
   // correction 0.102, 0.063, 0.065; the run is deterministic: the solver is bit-identical across
   // thread counts); about twice that.
   constexpr double kH = 0.1, TOL_IN = 0.2, TOL_MID = 0.15;

@@ -469,7 +469,8 @@ void expect_bookkeeping_closes(const RunResult& r) {
 TEST(OpenBoundaryChannel, StillWaterStaysStill) {
   const RunResult r = run_channel(0.0, 1.0);
   expect_bookkeeping_closes(r);
-  EXPECT_LT(std::abs(r.p_mean - r.p_exact), 0.02 * r.p_exact);  // measured +0.54 %
+  EXPECT_LT(std::abs(r.p_mean - r.p_exact), 0.02 * r.p_exact);  // measured +0.78 % (+0.54 % with
+  // fluid-buffer pairs as fluid-boundary ones, before 2026-12-22)
   EXPECT_LE(r.fluid_max - r.fluid_min, 4u);  // measured 1: one fluid particle into the inlet
   const std::size_t churn = r.totals.created + r.totals.removed + r.totals.inflow +
                             r.totals.outflow + r.totals.lost;
@@ -488,12 +489,12 @@ TEST(OpenBoundaryChannel, UniformCurrentFlowsThrough) {
   const double expected = U * 0.2 / (0.025 * 0.025);  // particles per second
   const double in_rate = r.late.inflow / r.late_seconds;
   const double out_rate = r.late.outflow / r.late_seconds;
-  EXPECT_NEAR(in_rate, expected, 0.05 * expected);   // measured 32.03 /s for 32
-  EXPECT_NEAR(out_rate, in_rate, 0.10 * expected);   // measured 32.03 /s (24 and 24)
+  EXPECT_NEAR(in_rate, expected, 0.05 * expected);   // measured 32.01 /s for 32
+  EXPECT_NEAR(out_rate, in_rate, 0.10 * expected);   // measured 32.01 /s (24 and 24)
   EXPECT_LT(std::abs(static_cast<double>(r.fluid_end) - static_cast<double>(r.fluid0)),
             0.02 * static_cast<double>(r.fluid0));
-  EXPECT_NEAR(r.u_mean, U, 0.03 * U);  // measured 0.1006 m/s
-  EXPECT_LT(std::abs(r.p_mean - r.p_exact), 0.02 * r.p_exact);  // measured +0.95 %
+  EXPECT_NEAR(r.u_mean, U, 0.03 * U);  // measured 0.0984 m/s (0.1006 before 2026-12-22)
+  EXPECT_LT(std::abs(r.p_mean - r.p_exact), 0.02 * r.p_exact);  // measured +1.17 % (+0.95 % before)
   EXPECT_EQ(r.worst.left_domain, 0u);
   EXPECT_EQ(r.worst.bad_density, 0u);
 }
