@@ -31,10 +31,11 @@
 // particle does not count as a boundary neighbour for DeltaSph::NearBoundary. This is how
 // DualSPHysics treats its inout particles (fluid with a zone code, their own rates discarded).
 // The buffer particle's own rates stay those of a boundary particle (acc 0; its velocity and
-// density are imposed, open_boundary.hpp). Treating the pair as fluid-boundary (no delta-SPH in
-// a strip 2h wide along each threshold, no viscosity across it) drove a circulation at the inlet
-// of the coupled flume and doubled the wave's decay along it (docs/validation/open_boundaries.md,
-// 2026-12-22).
+// density are imposed, open_boundary.hpp). Treating the pair as fluid-boundary (no viscosity
+// across a threshold with visco_bound_factor 0, no delta-SPH in a strip 2h wide along it) drove
+// a circulation at the inlet of the coupled flume; the viscosity is what mattered. The wave's
+// decay along the flume fell from 0.03-0.05 to 0.01-0.03 1/m at dp = H/10
+// (docs/validation/open_boundaries.md, 2026-12-22).
 //
 // The equations are the small structs below; the one loop over particles (with its
 // `#pragma omp parallel for`) is in compute_rates / update_pressure (STYLE.md habit 2).
