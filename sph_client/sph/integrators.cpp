@@ -12,7 +12,7 @@ bool moves(ParticleKind k) { return k == ParticleKind::fluid; }
 
 // Open-boundary buffer particles (open_boundary.hpp): advected by their own, imposed velocity;
 // velocity and density are set between steps, not integrated.
-bool advected(ParticleKind k) { return k == ParticleKind::inlet || k == ParticleKind::outlet; }
+bool advected(ParticleKind k) { return is_buffer(k); }
 
 [[maybe_unused]] bool valid_dt(double dt) { return dt > 0.0 && std::isfinite(dt); }
 

@@ -37,12 +37,6 @@ void update_pressure(Particles<D>& P, const TaitEos& eos) {
   }
 }
 
-namespace {
-
-bool is_buffer(ParticleKind k) { return k == ParticleKind::inlet || k == ParticleKind::outlet; }
-
-}  // namespace
-
 template <int D>
 ParticleRates<D> particle_rates(const Particles<D>& P, const CellList<D>& cells,
                                 const InteractionParams<D>& prm, std::size_t a) {
@@ -188,6 +182,7 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
         for (Index a = a0; a < a1; ++a) {
           const Vec<D> xa = x[a], va = v[a];
           const bool fa = fl[a] == kFluidRole;
+          const bool fluid_like_a = fa || fl[a] == kBufferRole;  // fluid or buffer
           const double rho_a = rho[a], pr_a = pr[a], m_a = m[a], V_a = V[a];
           const double c_a = kMeanC ? cs[a] : 0.0;
           Vec<D> acc_a = Vec<D>::Zero();
@@ -202,7 +197,7 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
             const bool fb = fl[b] == kFluidRole;
             if (!fa && !fb) return;  // boundary-boundary pairs do not interact
             // fluid-fluid or fluid-buffer (the buffer particle's own terms are discarded)
-            const bool both_fluid = (fa || fl[a] == kBufferRole) && (fb || fl[b] == kBufferRole);
+            const bool both_fluid = fluid_like_a && (fb || fl[b] == kBufferRole);
             const double r = std::sqrt(r2);
             const double s = 1.0 - r * k.inv_2h;
             const double F = k.F0 * (s * s * s);  // nabla_a W_ab = F r_ab = -nabla_b W_ba

@@ -19,8 +19,6 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw InputError("open_boundary." + what);
 }
 
-bool is_buffer(ParticleKind k) { return k == ParticleKind::inlet || k == ParticleKind::outlet; }
-
 template <int D>
 const OpenBoundaryParams<D>& validated(const OpenBoundaryParams<D>& p) {
   require(p.h > 0.0 && std::isfinite(p.h), "h: expected a positive number [m]");

@@ -18,6 +18,9 @@ enum class ParticleKind : std::uint8_t {
   body = 4,    ///< part of a rigid body (rigid_body.hpp): moved with it, feels the fluid's force
 };
 
+/// An open-boundary buffer particle (open_boundary.hpp): inlet or outlet.
+inline bool is_buffer(ParticleKind k) { return k == ParticleKind::inlet || k == ParticleKind::outlet; }
+
 template <int D>
 struct Particles {
   std::vector<Vec<D>> pos;  ///< position [m]

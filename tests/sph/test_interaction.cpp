@@ -126,8 +126,7 @@ Rates<D> brute_force(const Particles<D>& P, const InteractionParams<D>& prm) {
       const bool fb = P.kind[b] == ParticleKind::fluid;
       if (!fa && !fb) continue;
       // a buffer neighbour (inlet, outlet) counts as fluid for a fluid particle
-      const bool fb_like =
-          fb || P.kind[b] == ParticleKind::inlet || P.kind[b] == ParticleKind::outlet;
+      const bool fb_like = fb || is_buffer(P.kind[b]);
       const double r = rab.norm();
       const Vec<D> g = W.grad(rab, r);
       const Vec<D> vab = P.vel[a] - P.vel[b];
@@ -653,7 +652,7 @@ TEST(Interaction, FluidBufferPairsAreFluidFluidPairs) {
   double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0;
   std::size_t next_to_buffer = 0, buffers = 0;
   for (std::size_t a = 0; a < P.size(); ++a) {
-    if (P.kind[a] == ParticleKind::inlet || P.kind[a] == ParticleKind::outlet) {
+    if (is_buffer(P.kind[a])) {
       EXPECT_EQ(r.acc[a], Vec<2>::Zero()) << a;
       ++buffers;
     }
