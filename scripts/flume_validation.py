@@ -44,6 +44,8 @@ Usage: /usr/bin/python3 scripts/flume_validation.py OUT_DIR MODE [MODE ...]
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-decomposition docs/validation/flume_decomposition
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report docs/validation/flume_long
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-shifting docs/validation/flume_shifting
+       /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-windows DOCS_STEM NAME [NAME ...]
+           (per 4-period window of the runs OUT_DIR/NAME: K_D, K_R, RMS, the decay mu; any mode)
 FLUME_THREADS=N overrides a mode's thread count, FLUME_PERIODS=N its length. Each mode leaves OUT_DIR/<name>/ (case, logs,
 gauges.csv, diagnostics.csv, broker.h5) and
 OUT_DIR/<name>.json (wall time, exit code); --report reads what is there and writes the tables.
@@ -227,6 +229,8 @@ def main():
         return report_decomposition(out_dir, sys.argv[3])
     if len(sys.argv) > 3 and sys.argv[2] == "--report-gauge-distance":
         return report_gauge_distance(out_dir, sys.argv[3])
+    if len(sys.argv) > 4 and sys.argv[2] == "--report-windows":
+        return report_windows(out_dir, sys.argv[3], sys.argv[4:])
     for mode in sys.argv[2:]:
         v, threads = variant(mode)
         threads = int(os.environ.get("FLUME_THREADS", threads))  # e.g. 1 to run two modes side by side
@@ -317,15 +321,16 @@ def snapshots(run_dir):
             for t, f in re.findall(r'<DataSet timestep="([^"]+)"[^>]* file="([^"]+)"', text)]
 
 
-def reflection(rows, t0, wavelength, span=4):
-    """K_R = a_R / a_I from the three reflection gauges (G4..G6) over windows of `span` periods
-    from t0, for the SPH surface and, as the method's own floor, for the source's target."""
+def reflection(rows, t0, wavelength, span=4, gauges=("G4", "G5", "G6")):
+    """K_R = a_R / a_I from the three reflection gauges (at REFL_X, by default G4..G6) over
+    windows of `span` periods from t0, for the SPH surface and, as the method's own floor, for
+    the source's target."""
     out = []
     for w in windows(rows, t0, span * T):
         t = column(w, "t_wg")
         res = {"t0": t[0]}
         for what in ("eta", "target"):
-            etas = [column(w, f"{what}_G{j}") for j in (4, 5, 6)]
+            etas = [column(w, f"{what}_{g}") for g in gauges]
             a_i, a_r = mansard_funke(t, etas, REFL_X, T, wavelength)
             res[what] = (a_i, a_r, a_r / a_i)
         out.append(res)
@@ -863,6 +868,68 @@ def report_decomposition(out_dir, docs):
     parts += ["", "The fit on synthetic gauges at each run's positions (three known waves with a second "
               "harmonic of 0.2 a; `wave_fit_check`), largest errors of a_I / target, μ [1/m] and "
               "K_R: " + "; ".join(f"{n} {c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}" for n, c in checks) + "."]
+    text = "\n".join(parts) + "\n"
+    with open(docs + ".md", "w") as f:
+        f.write(text)
+    print(text)
+
+
+def window_lines(run_dir, t0=7.2, span=4):
+    """A markdown table of consecutive `span`-period windows from t0: K_D at WG_in, L/4, L/2,
+    3L/4, WG_out (the sweep's G1..G3), K_R from the three reflection gauges where the run has
+    them (REFL_X), the RMS η error at L/2 over H; then the decay μ (wave_fit over every gauge)
+    in 4-period windows every 2 periods from t = 4.8 s."""
+    rows = rows_of(os.path.join(run_dir, "gauges.csv"))
+    xs, wl = gauge_positions(run_dir), source_wavelength(run_dir)
+    by_x = {round(x, 6): n for n, x in xs.items()}
+    refl = [by_x.get(round(x, 6)) for x in REFL_X]
+    k_r = {}
+    if all(refl):
+        k_r = {round(r["t0"], 2): 100 * r["eta"][2] for r in reflection(rows, t0, wl, span, refl)}
+    lines = ["| window from t [s] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out | K_R [%] | RMS η at L/2 / H |",
+             "|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for w in windows(rows, t0, span * T):
+        a = float(w[0]["t_wg"])
+        kd = [fs.kd_ratio(column(w, "eta_" + g), column(w, "target_" + g))
+              for g in ("WG_in", "G1", "G2", "G3", "WG_out")]
+        err = [e - g for e, g in zip(column(w, "eta_G2"), column(w, "target_G2"))]
+        rms = math.sqrt(sum(e * e for e in err) / len(err)) / H
+        kr = f"{k_r[round(a, 2)]:.1f}" if round(a, 2) in k_r else "-"
+        lines.append(f"| {a:.1f} | " + " | ".join("-" if math.isnan(k) else f"{k:.3f}" for k in kd) +
+                     f" | {kr} | {rms:.3f} |")
+    t_end = float(rows[-1]["t_wg"])
+    mus, n = [], 0
+    j = 0
+    while 4.8 + 2 * T * j + 4 * T <= t_end + 0.02:
+        f = wave_fit(rows, xs, 4.8 + 2 * T * j, 4 * T, wl)
+        mus.append(f"{f['mu']:.3f}")
+        n = f["n"]
+        j += 1
+    few = " (with seven gauges uncertain by about ±0.02 1/m; flume_decomposition.md)" if n <= 7 else ""
+    lines += ["", f"μ [1/m], 4-period windows every 2 periods from t = 4.8 s, {n} gauges{few}: " +
+              (", ".join(mus) if mus else "no window")]
+    return lines
+
+
+def report_windows(out_dir, docs, names):
+    """window_lines for each named run of out_dir, written to docs.md."""
+    parts = [f"# Coupled empty flume per 4-period window: {', '.join(names)}", "",
+             "Generated by `scripts/flume_validation.py OUT --report-windows " +
+             f"{os.path.basename(docs)} {' '.join(names)}`. K_D = mean measured / mean target "
+             "zero-up-crossing wave height in the window; K_R by Mansard & Funke from the gauges "
+             f"at {', '.join(f'{x:g}' for x in REFL_X)} m where the run has them; μ the incident "
+             "wave's decay rate fitted to every gauge but WG_in (`wave_fit`)."]
+    for name in names:
+        d = os.path.join(out_dir, name)
+        parts += ["", f"## {name}", ""]
+        if not os.path.exists(os.path.join(d, "gauges.csv")):
+            parts.append("not run")
+            continue
+        done = done_line(d)
+        reached = f"t = {done['t']:.2f} s in {done['wall']:.0f} s wall" if "wall" in done else \
+            f"unfinished, gauges to t = {float(rows_of(os.path.join(d, 'gauges.csv'))[-1]['t_wg']):.2f} s"
+        parts += [f"{reached}; source: {source_description(d)['kind']}.", ""]
+        parts += window_lines(d)
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)
