@@ -715,10 +715,7 @@ def report_gauge_distance(out_dir, docs):
         parts += ["", "| window from t [s] | K_D WG_in | L/4 | L/2 | 3L/4 | WG_out |",
                   "|---:|---:|---:|---:|---:|---:|"]
         for w in windows(rows_of(path), 7.2, 4 * T):
-            kd = [fs.kd_ratio(column(w, "eta_" + g), column(w, "target_" + g))
-                  for g in ("WG_in", "G1", "G2", "G3", "WG_out")]
-            parts.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(
-                "-" if math.isnan(k) else f"{k:.3f}" for k in kd) + " |")
+            parts.append(f"| {float(w[0]['t_wg']):.1f} | " + kd_cells(w) + " |")
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)
@@ -874,6 +871,14 @@ def report_decomposition(out_dir, docs):
     print(text)
 
 
+def kd_cells(w):
+    """K_D at WG_in, L/4, L/2, 3L/4, WG_out (the sweep's G1..G3) over the gauge rows w, as
+    table cells ("-" where a gauge has no whole wave)."""
+    kd = [fs.kd_ratio(column(w, "eta_" + g), column(w, "target_" + g))
+          for g in ("WG_in", "G1", "G2", "G3", "WG_out")]
+    return " | ".join("-" if math.isnan(k) else f"{k:.3f}" for k in kd)
+
+
 def window_lines(run_dir, t0=7.2, span=4):
     """A markdown table of consecutive `span`-period windows from t0: K_D at WG_in, L/4, L/2,
     3L/4, WG_out (the sweep's G1..G3), K_R from the three reflection gauges where the run has
@@ -890,13 +895,10 @@ def window_lines(run_dir, t0=7.2, span=4):
              "|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for w in windows(rows, t0, span * T):
         a = float(w[0]["t_wg"])
-        kd = [fs.kd_ratio(column(w, "eta_" + g), column(w, "target_" + g))
-              for g in ("WG_in", "G1", "G2", "G3", "WG_out")]
         err = [e - g for e, g in zip(column(w, "eta_G2"), column(w, "target_G2"))]
         rms = math.sqrt(sum(e * e for e in err) / len(err)) / H
         kr = f"{k_r[round(a, 2)]:.1f}" if round(a, 2) in k_r else "-"
-        lines.append(f"| {a:.1f} | " + " | ".join("-" if math.isnan(k) else f"{k:.3f}" for k in kd) +
-                     f" | {kr} | {rms:.3f} |")
+        lines.append(f"| {a:.1f} | " + kd_cells(w) + f" | {kr} | {rms:.3f} |")
     t_end = float(rows[-1]["t_wg"])
     mus, n = [], 0
     j = 0
