@@ -14,12 +14,16 @@
            reflection (three gauges, Mansard & Funke) with active absorption.
   long_mdbc  as long with the bed's wall correction.
   noabs    as long but without active absorption, 10 periods: reflection without the corrections.
-  *_line   any mode with a line of gauges every 0.25 m added (for --report-decomposition;
-           fine_line, d_WG = 8 dp at dp = 0.01 m against fine_dwg16_line, is not run yet).
+  *_line   any mode with a line of gauges every 0.25 m added (for --report-decomposition and
+           --report-windows; fine_line: d_WG = 8 dp at dp = 0.01 m, 14 periods with FLUME_PERIODS).
   *_vtk    any mode with a particle snapshot every T/24 (scripts/flume_mean_flow.py).
   *_mt     any mode with the broker's Stokes-5 wave at zero mass transport (a return current
            -M/d) instead of its default zero Eulerian current.
   *_halfH  any mode with the broker's Stokes-5 wave at H / 2 = 0.05 m.
+  *_noinabs  any mode with absorption without the inlet's correction (eq. 15; the outlet's kept).
+  *_ramp6  any mode with the broker's Stokes-5 wave ramped up over 6 periods (not 2).
+  *_abs0, *_abs6T  any mode with the absorption's corrections from t = 0 (during the ramp) or
+           from t = 6 T, not from the ramp's end: is the decay's hump the corrections' start-up?
   *_noshift  speed, fine, long without particle shifting (the example's physics before
            2026-12-21), the baselines of the shifting report.
   coarse, coarse_noshift  dp = 0.04 m, 4 m, 30 periods, 1 thread, with and without shifting:
@@ -101,9 +105,24 @@ def no_shifting(v):
     v["case"]["physics"]["shifting"] = 0
 
 
+def no_inlet_absorption(v):  # the outlet's correction (eq. 16) only: does eq. 15 drive the cell?
+    v["case"]["coupling"]["absorption"]["inlet"] = False
+
+
+def ramp6(v):  # a 6-period ramp (not 2): is the decay's hump a start-up transient?
+    v["source"] = stokes5(ramp_periods=6)
+
+
+def absorption_from(t0):  # the corrections from t0 [s] rather than from the ramp's end
+    def change(v):
+        v["case"]["coupling"]["absorption"]["start_time"] = t0
+    return change
+
+
 # "<mode><suffix>": the mode's run with one change (suffixes stack, the last applied last)
 SUFFIXES = {"_line": add_line, "_vtk": add_vtk, "_mt": zero_mass_transport, "_halfH": half_height,
-            "_noshift": no_shifting}
+            "_noshift": no_shifting, "_noinabs": no_inlet_absorption, "_ramp6": ramp6,
+            "_abs0": absorption_from(0.0), "_abs6T": absorption_from(6 * T)}
 
 
 def variant(mode):
@@ -345,7 +364,11 @@ def long_section(out_dir, name="long"):
     g = rows_of(os.path.join(d, "gauges.csv"))
     fluid = column(diag, "fluid")
     mass = column(diag, "fluid_mass")
-    lines = [f"{name}: dp = 0.02 m, 4 m, 30 periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
+    with open(os.path.join(d, "case.json")) as f:
+        case = json.load(f)
+    k = case["coupling"]
+    lines = [f"{name}: dp = {case['dp']:g} m, {k['outlet_x'] - k.get('inlet_x', 0.0):g} m, "
+             f"{case['time']['t_end'] / T:.0f} periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
     # Particle count and mass after the wave has filled the domain (t >= 10 s) against the start.
     t = column(diag, "t")
     late = [k for k in range(len(t)) if t[k] >= 10.0]
@@ -932,6 +955,9 @@ def report_windows(out_dir, docs, names):
             f"unfinished, gauges to t = {float(rows_of(os.path.join(d, 'gauges.csv'))[-1]['t_wg']):.2f} s"
         parts += [f"{reached}; source: {source_description(d)['kind']}.", ""]
         parts += window_lines(d)
+        if os.path.exists(os.path.join(d, "diagnostics.csv")):  # count, loss, drift (long_section)
+            parts += [""] + [ln for ln in long_section(out_dir, name)
+                             if ln.startswith("- ") or ln.startswith("Largest")]
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)
