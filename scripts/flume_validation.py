@@ -385,7 +385,7 @@ def long_section(out_dir, name="long"):
     if m:
         lines.append(f"- zone totals (client log): {m.group(0)}")
     # Mean water level per period at each gauge, against the target's mean.
-    lines += ["", "Mean water level drift per period, measured - target mean [mm] (dp/2 = 10 mm):", "",
+    lines += ["", f"Mean water level drift per period, measured - target mean [mm] (dp/2 = {500 * case['dp']:g} mm):", "",
               "| period from t [s] | WG_in | L/4 | L/2 | 3L/4 | WG_out |", "|---:|---:|---:|---:|---:|---:|"]
     worst = 0.0
     for w in windows(g, 4 * T, T):
@@ -398,7 +398,7 @@ def long_section(out_dir, name="long"):
             vals.append(1e3 * sum(e) / len(e) if e else float("nan"))
         worst = max([worst] + [abs(v) for v in vals if not math.isnan(v)])
         lines.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(f"{v:+.2f}" for v in vals) + " |")
-    lines += ["", f"Largest |drift| of a period mean: {worst:.2f} mm (target under dp/2 = 10 mm).", ""]
+    lines += ["", f"Largest |drift| of a period mean: {worst:.2f} mm (target under dp/2 = {500 * case['dp']:g} mm).", ""]
     lines += kd_section(out_dir, name)
     return lines
 
@@ -943,7 +943,9 @@ def report_windows(out_dir, docs, names):
              f"{os.path.basename(docs)} {' '.join(names)}`. K_D = mean measured / mean target "
              "zero-up-crossing wave height in the window; K_R by Mansard & Funke from the gauges "
              f"at {', '.join(f'{x:g}' for x in REFL_X)} m where the run has them; μ the incident "
-             "wave's decay rate fitted to every gauge but WG_in (`wave_fit`)."]
+             "wave's decay rate fitted to every gauge but WG_in (`wave_fit`). Each section is one "
+             "run, named by its mode (the modes and suffixes: the script's docstring), run for the "
+             "time it reached (FLUME_PERIODS) or stopped there."]
     for name in names:
         d = os.path.join(out_dir, name)
         parts += ["", f"## {name}", ""]
