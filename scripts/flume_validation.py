@@ -366,8 +366,8 @@ def long_section(out_dir, name="long"):
     mass = column(diag, "fluid_mass")
     with open(os.path.join(d, "case.json")) as f:
         case = json.load(f)
-    k = case["coupling"]
-    lines = [f"{name}: dp = {case['dp']:g} m, {k['outlet_x'] - k.get('inlet_x', 0.0):g} m, "
+    cpl = case["coupling"]
+    lines = [f"{name}: dp = {case['dp']:g} m, {cpl['outlet_x'] - cpl.get('inlet_x', 0.0):g} m, "
              f"{case['time']['t_end'] / T:.0f} periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
     # Particle count and mass after the wave has filled the domain (t >= 10 s) against the start.
     t = column(diag, "t")
