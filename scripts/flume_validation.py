@@ -34,6 +34,8 @@
   delay_out  the same with the delay at the outlet only ({"outlet": "travel_time"}).
   long_delay_out  as long (30 periods) with the outlet delay: K_R in every 4-period window.
   long_delay_out_a0.0025  the same with alpha = 0.0025 (the example's 0.005 halved).
+  long_delay_out_lenL  long_delay_out in a domain L m long (e.g. len2, len6) with gauges every
+           0.25 m: does the decay's hump move with the domain's length?
   fine_dwg16_delay_out  as fine_dwg16 with the outlet delay.
   fine_dwg16_long  as fine_dwg16 over 30 periods (74 min on 2 threads, run it alone): does
            the K_D met over 10 periods hold, and the count, drift and reflection targets?
@@ -181,6 +183,16 @@ def variant(mode):
         v["name"] = v["case"]["name"] = mode
         v["case"]["coupling"]["absorption"]["delay"] = {"outlet": "travel_time"}
         return v, threads
+    m = re.fullmatch(r"long_delay_out_len([0-9.]+)", mode)
+    if m:  # long_delay_out in a domain of another length [m], gauges every 0.25 m
+        length = float(m.group(1))
+        v = fs.variant(mode, dp=0.02, length=length, periods=30)
+        k = v["case"]["coupling"]
+        k["absorption"]["delay"] = {"outlet": "travel_time"}
+        k["gauges_x"] += [x for x in REFL_X if x < length - 0.3]
+        k["gauges_x"] += [0.25 * j for j in range(1, int(length / 0.25)) if 0.25 * j not in k["gauges_x"]]
+        v["case"]["output"]["diagnostics_every"] = 0.05
+        return v, 1
     if mode in ("long", "noabs", "long_mdbc"):
         v = fs.variant(mode, dp=0.02, length=4.0, periods=10 if mode == "noabs" else 30,
                        absorption=mode != "noabs")
