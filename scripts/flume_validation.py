@@ -935,17 +935,23 @@ def window_lines(run_dir, t0=7.2, span=4):
         kr = f"{k_r[round(a, 2)]:.1f}" if round(a, 2) in k_r else "-"
         lines.append(f"| {a:.1f} | " + kd_cells(w) + f" | {kr} | {rms:.3f} |")
     t_end = float(rows[-1]["t_wg"])
-    mus, n = [], 0
-    j = 0
-    while 4.8 + 2 * T * j + 4 * T <= t_end + 0.02:
-        f = wave_fit(rows, xs, 4.8 + 2 * T * j, 4 * T, wl)
-        mus.append(f"{f['mu']:.3f}")
-        n = f["n"]
-        j += 1
+    starts = []
+    while 4.8 + 2 * T * len(starts) + 4 * T <= t_end + 0.02:
+        starts.append(4.8 + 2 * T * len(starts))
+
+    def mu_series(gauges):
+        fits = [wave_fit(rows, gauges, t, 4 * T, wl) for t in starts]
+        return ", ".join(f"{f['mu']:.3f}" for f in fits) or "no window", fits[0]["n"] if fits else 0
+    mus, n = mu_series(xs)
     few = " (with seven gauges uncertain by about ±0.02 1/m; flume_decomposition.md)" if n <= 7 else ""
-    lines += ["", f"μ [1/m], 4-period windows every 2 periods from t = 4.8 s, {n} gauges{few}: " +
-              (", ".join(mus) if mus else "no window")]
-    return lines
+    text = f"μ [1/m], 4-period windows every 2 periods from t = 4.8 s, {n} gauges{few}: {mus}"
+    if n >= 10:  # with a line of gauges: each half of the domain on its own (noisier)
+        mid = 0.5 * (xs["WG_in"] + xs["WG_out"])
+        for name, half in (("inlet", {g: x for g, x in xs.items() if x <= mid + 0.01}),
+                           ("outlet", {g: x for g, x in xs.items() if x >= mid - 0.01})):
+            mus_h, n_h = mu_series(half)
+            text += f"; {name} half ({n_h} gauges): {mus_h}"
+    return lines + ["", text]
 
 
 def report_windows(out_dir, docs, names):
