@@ -368,22 +368,15 @@ def reflection(rows, t0, wavelength, span=4, gauges=("G4", "G5", "G6")):
     return out
 
 
-def long_section(out_dir, name="long"):
-    d = os.path.join(out_dir, name)
-    if not os.path.exists(os.path.join(d, "diagnostics.csv")):
-        return [f"{name}: not run"]
-    diag = rows_of(os.path.join(d, "diagnostics.csv"))
-    g = rows_of(os.path.join(d, "gauges.csv"))
+def balance_lines(run_dir):
+    """The fluid count and mass for t >= 10 s against the start, the fluid removed for leaving
+    the domain box, and the client's zone totals, as markdown list lines."""
+    diag = rows_of(os.path.join(run_dir, "diagnostics.csv"))
     fluid = column(diag, "fluid")
     mass = column(diag, "fluid_mass")
-    with open(os.path.join(d, "case.json")) as f:
-        case = json.load(f)
-    cpl = case["coupling"]
-    lines = [f"{name}: dp = {case['dp']:g} m, {cpl['outlet_x'] - cpl.get('inlet_x', 0.0):g} m, "
-             f"{case['time']['t_end'] / T:.0f} periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
-    # Particle count and mass after the wave has filled the domain (t >= 10 s) against the start.
     t = column(diag, "t")
-    late = [k for k in range(len(t)) if t[k] >= 10.0]
+    late = [k for k in range(len(t)) if t[k] >= 10.0]  # after the wave has filled the domain
+    lines = []
     if late:
         f_dev = max(abs(fluid[k] / fluid[0] - 1) for k in late)
         m_dev = max(abs(mass[k] / mass[0] - 1) for k in late)
@@ -392,15 +385,17 @@ def long_section(out_dir, name="long"):
                      f"{100 * f_dev:.2f} % (target 1 %); fluid mass {100 * m_dev:.2f} %.")
     lines.append(f"- removed for leaving the domain box (not through the outlet): "
                  f"{int(float(diag[-1]['excluded']))}.")
-    text = open(os.path.join(d, "client.log")).read()
-    m = re.search(r"open boundaries: inflow .*", text)
+    m = re.search(r"open boundaries: inflow .*", open(os.path.join(run_dir, "client.log")).read())
     if m:
         lines.append(f"- zone totals (client log): {m.group(0)}")
-    # Mean water level per period at each gauge, against the target's mean.
-    lines += ["", f"Mean water level drift per period, measured - target mean [mm] (dp/2 = {500 * case['dp']:g} mm):", "",
-              "| period from t [s] | WG_in | L/4 | L/2 | 3L/4 | WG_out |", "|---:|---:|---:|---:|---:|---:|"]
-    worst = 0.0
-    for w in windows(g, 4 * T, T):
+    return lines
+
+
+def drift_rows(rows):
+    """Per period from 4 T: the mean of measured - target eta [mm] at WG_in, L/4, L/2, 3L/4,
+    WG_out, as (t0, values); and the largest |value|."""
+    out, worst = [], 0.0
+    for w in windows(rows, 4 * T, T):
         if not w:
             continue
         vals = []
@@ -409,8 +404,31 @@ def long_section(out_dir, name="long"):
             e = [x for x in e if not math.isnan(x)]
             vals.append(1e3 * sum(e) / len(e) if e else float("nan"))
         worst = max([worst] + [abs(v) for v in vals if not math.isnan(v)])
-        lines.append(f"| {float(w[0]['t_wg']):.1f} | " + " | ".join(f"{v:+.2f}" for v in vals) + " |")
-    lines += ["", f"Largest |drift| of a period mean: {worst:.2f} mm (target under dp/2 = {500 * case['dp']:g} mm).", ""]
+        out.append((float(w[0]["t_wg"]), vals))
+    return out, worst
+
+
+def worst_drift_line(worst, dp):
+    return f"Largest |drift| of a period mean: {worst:.2f} mm (target under dp/2 = {500 * dp:g} mm)."
+
+
+def long_section(out_dir, name="long"):
+    d = os.path.join(out_dir, name)
+    if not os.path.exists(os.path.join(d, "diagnostics.csv")):
+        return [f"{name}: not run"]
+    diag = rows_of(os.path.join(d, "diagnostics.csv"))
+    with open(os.path.join(d, "case.json")) as f:
+        case = json.load(f)
+    cpl = case["coupling"]
+    lines = [f"{name}: dp = {case['dp']:g} m, {cpl['outlet_x'] - cpl.get('inlet_x', 0.0):g} m, "
+             f"{case['time']['t_end'] / T:.0f} periods asked, t = {float(diag[-1]['t']):.2f} s reached.", ""]
+    lines += balance_lines(d)
+    # Mean water level per period at each gauge, against the target's mean.
+    lines += ["", f"Mean water level drift per period, measured - target mean [mm] (dp/2 = {500 * case['dp']:g} mm):", "",
+              "| period from t [s] | WG_in | L/4 | L/2 | 3L/4 | WG_out |", "|---:|---:|---:|---:|---:|---:|"]
+    drift, worst = drift_rows(rows_of(os.path.join(d, "gauges.csv")))
+    lines += [f"| {t0:.1f} | " + " | ".join(f"{v:+.2f}" for v in vals) + " |" for t0, vals in drift]
+    lines += ["", worst_drift_line(worst, case["dp"]), ""]
     lines += kd_section(out_dir, name)
     return lines
 
@@ -975,9 +993,11 @@ def report_windows(out_dir, docs, names):
             f"unfinished, gauges to t = {float(rows_of(os.path.join(d, 'gauges.csv'))[-1]['t_wg']):.2f} s"
         parts += [f"{reached}; source: {source_description(d)['kind']}.", ""]
         parts += window_lines(d)
-        if os.path.exists(os.path.join(d, "diagnostics.csv")):  # count, loss, drift (long_section)
-            parts += [""] + [ln for ln in long_section(out_dir, name)
-                             if ln.startswith("- ") or ln.startswith("Largest")]
+        if os.path.exists(os.path.join(d, "diagnostics.csv")):  # count, loss, drift
+            with open(os.path.join(d, "case.json")) as f:
+                dp = json.load(f)["dp"]
+            parts += [""] + balance_lines(d) + [
+                worst_drift_line(drift_rows(rows_of(os.path.join(d, "gauges.csv")))[1], dp)]
     text = "\n".join(parts) + "\n"
     with open(docs + ".md", "w") as f:
         f.write(text)
