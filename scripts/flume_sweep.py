@@ -106,6 +106,12 @@ def kd_ratio(measured, target):
     return (sum(hm) / len(hm)) / (sum(ht) / len(ht)) if hm and ht else float("nan")
 
 
+def rms_error(rows, height, gauge="G2"):
+    """RMS of measured - target eta at `gauge` over the gauge rows, over `height`."""
+    err = [float(r["eta_" + gauge]) - float(r["target_" + gauge]) for r in rows]
+    return math.sqrt(sum(e * e for e in err) / len(err)) / height
+
+
 def metrics(path, _):
     rows = list(csv.DictReader(open(path)))
     t_end = float(rows[-1]["t_wg"])
@@ -119,11 +125,10 @@ def metrics(path, _):
             kd[g] = float("nan")
             continue
         kd[g] = kd_ratio(m, t)
-    err = [float(r["eta_G2"]) - float(r["target_G2"]) for r in rows]
     out["kd"] = kd
     vals = [x for x in kd.values() if not math.isnan(x)]
     out["kd_min"], out["kd_max"] = (min(vals), max(vals)) if vals else (float("nan"),) * 2
-    out["rms_mid"] = math.sqrt(sum(e * e for e in err) / len(err)) / H
+    out["rms_mid"] = rms_error(rows, H)
     return out
 
 

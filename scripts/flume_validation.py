@@ -948,8 +948,7 @@ def window_lines(run_dir, t0=7.2, span=4):
              "|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for w in windows(rows, t0, span * T):
         a = float(w[0]["t_wg"])
-        err = [e - g for e, g in zip(column(w, "eta_G2"), column(w, "target_G2"))]
-        rms = math.sqrt(sum(e * e for e in err) / len(err)) / H
+        rms = fs.rms_error(w, H)
         kr = f"{k_r[round(a, 2)]:.1f}" if round(a, 2) in k_r else "-"
         lines.append(f"| {a:.1f} | " + kd_cells(w) + f" | {kr} | {rms:.3f} |")
     t_end = float(rows[-1]["t_wg"])

@@ -22,7 +22,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from flume_sweep import kd_ratio  # noqa: E402
+from flume_sweep import kd_ratio, rms_error  # noqa: E402
 from run_selection import selected  # noqa: E402
 
 BUILD = os.environ.get("WAVEBROKER_BUILD", os.path.join(ROOT, "build"))
@@ -72,8 +72,7 @@ def measure(d, T, H):
         m = [float(r["eta_" + g]) for r in rows]
         t = [float(r["target_" + g]) for r in rows]
         kd[g] = math.nan if any(map(math.isnan, m)) else kd_ratio(m, t)
-    err = [float(r["eta_G2"]) - float(r["target_G2"]) for r in rows]
-    return {"t_end": t_end, "kd": kd, "rms_mid": math.sqrt(sum(e * e for e in err) / len(err)) / H}
+    return {"t_end": t_end, "kd": kd, "rms_mid": rms_error(rows, H)}
 
 
 def particles(d):
