@@ -97,6 +97,7 @@ json absorption_json(const AbsorptionSettings& a) {
   switch (a.gain) {
     case AbsorptionGain::shallow_water: j["gain"] = "shallow_water"; break;
     case AbsorptionGain::piston: j["gain"] = "piston"; break;
+    case AbsorptionGain::linear: j["gain"] = "linear"; break;
     case AbsorptionGain::given: j["gain"] = a.gain_value; break;
   }
   return j;
@@ -151,8 +152,10 @@ AbsorptionSettings absorption_from(const json& j, const std::string& path) {
       a.gain = AbsorptionGain::shallow_water;
     } else if (g == "piston") {
       a.gain = AbsorptionGain::piston;
+    } else if (g == "linear") {
+      a.gain = AbsorptionGain::linear;
     } else {
-      f.fail("gain", "expected \"shallow_water\", \"piston\" or a number [1/s]");
+      f.fail("gain", "expected \"shallow_water\", \"piston\", \"linear\" or a number [1/s]");
     }
   }
   return a;

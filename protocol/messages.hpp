@@ -32,6 +32,7 @@ enum class AbsorptionGain : std::uint8_t {
   shallow_water,  ///< G = sqrt(g/d), the paper's eqs. 15-16
   piston,         ///< G = omega (sinh 2kd + 2kd) / (4 sinh^2 kd) at the source's period
   given,          ///< G = AbsorptionSettings::gain_value
+  linear,         ///< G(z) = omega cosh k(z + d) / sinh kd per level, at the source's period
 };
 
 /// hello.scene.absorption: active absorption at the open boundaries (paper eqs. 15-16), done by

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <numbers>
 
@@ -56,9 +57,19 @@ double piston_absorption_gain(double omega, double depth, double g) {
   return omega * (std::sinh(2.0 * kd) + 2.0 * kd) / (4.0 * s * s);
 }
 
+double linear_absorption_gain(double omega, double depth, double g, double z) {
+  const double k = waves::solve_dispersion(omega, depth, g);
+  const double zc = std::clamp(z, -depth, 0.0);
+  // cosh k(z + d) / sinh kd written with exponentials of non-positive arguments: no overflow in
+  // deep water, where it tends to e^{kz}.
+  return omega * (std::exp(k * zc) + std::exp(-k * (zc + 2.0 * depth))) /
+         (1.0 - std::exp(-2.0 * k * depth));
+}
+
 ActiveAbsorption::ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g,
                                    double depth, int direction, double period,
-                                   std::array<double, 2> delay)
+                                   std::array<double, 2> delay, std::span<const double> z_in,
+                                   std::span<const double> z_out)
     : settings_(settings),
       c_(std::sqrt(g / depth)),
       sign_(direction < 0 ? -1.0 : 1.0),
@@ -66,13 +77,26 @@ ActiveAbsorption::ActiveAbsorption(const protocol::AbsorptionSettings& settings,
   assert(g > 0.0 && depth > 0.0);
   using protocol::AbsorptionGain;
   if (settings.gain == AbsorptionGain::given) c_ = settings.gain_value;
-  if (settings.gain == AbsorptionGain::piston) {
-    if (period > 0.0 && std::isfinite(period)) {
-      c_ = piston_absorption_gain(2.0 * std::numbers::pi / period, depth, g);
-    } else {
-      piston_without_period_ = true;
+  const bool known = period > 0.0 && std::isfinite(period);
+  const double omega = known ? 2.0 * std::numbers::pi / period : 0.0;
+  if (settings.gain == AbsorptionGain::piston || settings.gain == AbsorptionGain::linear) {
+    piston_without_period_ = !known;
+  }
+  if (settings.gain == AbsorptionGain::piston && known) {
+    c_ = piston_absorption_gain(omega, depth, g);
+  }
+  if (settings.gain == AbsorptionGain::linear && known) {
+    c_ = omega / (waves::solve_dispersion(omega, depth, g) * depth);  // the depth mean of G(z)
+    const std::span<const double> z[2] = {z_in, z_out};
+    for (std::size_t k = 0; k < 2; ++k) {
+      for (double zj : z[k]) profile_[k].push_back(linear_absorption_gain(omega, depth, g, zj) / c_);
     }
   }
+}
+
+double ActiveAbsorption::gain_at(std::size_t k, std::size_t j) const {
+  assert(k < 2);
+  return j < profile_[k].size() ? c_ * profile_[k][j] : c_;
 }
 
 ActiveAbsorption::Correction ActiveAbsorption::correct(double t, double dt,
@@ -102,12 +126,14 @@ ActiveAbsorption::Correction ActiveAbsorption::correct(double t, double dt,
   if (settings_.inlet) error(0, in_, in_line_, c.du_in, -sign_);
   // eq. 16: u_out = u_2 - (eta_AWAS,out - eta_WG,out) sqrt(g/d) = u_2 + (eta_WG,out - eta_AWAS,out) sqrt(g/d)
   if (settings_.outlet) error(1, out_, out_line_, c.du_out, +sign_);
-  if (c.du_in != 0.0) {
-    for (double& u : u_in) u += c.du_in;
-  }
-  if (c.du_out != 0.0) {
-    for (double& u : u_out) u += c.du_out;
-  }
+  // The same at every level, or with the "linear" gain shaped by G(z_j) / G.
+  const auto add = [](std::vector<double>& u, double du, const std::vector<double>& profile) {
+    if (du == 0.0) return;
+    assert(profile.empty() || profile.size() == u.size());
+    for (std::size_t j = 0; j < u.size(); ++j) u[j] += profile.empty() ? du : du * profile[j];
+  };
+  add(u_in, c.du_in, profile_[0]);
+  add(u_out, c.du_out, profile_[1]);
   if (c.applied) ++corrected_;
   return c;
 }

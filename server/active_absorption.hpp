@@ -19,9 +19,19 @@
 // piston gain falls back to sqrt(g/d). The gain is fixed at the session's start: a swapped-in
 // source of another period keeps it.
 //
+// Depth profile ("linear" gain). An error wave of the source's period leaving the domain moves
+// the water column with the linear wave's profile, u(z) = eta omega cosh k(z + d) / sinh kd
+// (z up from still water), not with one velocity. The "linear" gain gives each level that
+// factor, G(z) = omega cosh k(z + d) / sinh kd (levels above still water take z = 0's, the
+// bed's below the bed), so that the boundary moves as that wave would: 6.08 1/s at the still
+// water level and 3.08 1/s at the bed in the paper's flume (linear kd = 1.30 at T = 1.2 s),
+// depth mean omega / kd = c / d = 4.03 1/s (what gain() and the recorded du report). Without a
+// period it falls back to sqrt(g/d) at every level, like the piston gain.
+//
 // u_1, u_2 [m/s]: the source's velocity at the inlet and outlet levels; eta_WG [m]: measured at
 // WG_in = gauge_x[0] and WG_out = gauge_x[1]; eta_AWAS [m]: the source at the same gauges; g
-// [m/s^2], d [m] the scene's gravity and still water depth. The correction is uniform over depth.
+// [m/s^2], d [m] the scene's gravity and still water depth. The correction is uniform over depth
+// except with the "linear" gain.
 // Both equations are written for waves running from the inlet towards +x; when the scene's
 // outlet lies at smaller x than its inlet, the sign of both corrections flips (u > 0 is then
 // outflow at the inlet and inflow at the outlet).
@@ -72,7 +82,7 @@ class ActiveAbsorption {
  public:
   /// One step's outcome: the velocity added at every level of each line [m/s].
   struct Correction {
-    double du_in = 0.0;
+    double du_in = 0.0;   ///< with the "linear" gain: the depth mean (gain() times the error)
     double du_out = 0.0;
     bool applied = false;  ///< some boundary was corrected (the reply's absorption flag)
   };
@@ -80,8 +90,11 @@ class ActiveAbsorption {
   /// g [m/s^2], depth d [m]; direction +1 when the outlet lies downstream (+x) of the inlet;
   /// period [s] of the source for the piston gain (0: unknown, then sqrt(g/d)).
   /// delay [s]: D of the inlet and of the outlet correction (absorption_delays).
+  /// z_in, z_out [m]: the lines' levels, up from still water (only the "linear" gain reads them;
+  /// u_in and u_out passed to correct() then have one value per level).
   ActiveAbsorption(const protocol::AbsorptionSettings& settings, double g, double depth,
-                   int direction = +1, double period = 0.0, std::array<double, 2> delay = {0.0, 0.0});
+                   int direction = +1, double period = 0.0, std::array<double, 2> delay = {0.0, 0.0},
+                   std::span<const double> z_in = {}, std::span<const double> z_out = {});
 
   /// eta_gauge: measured at time t (the request); eta_awas: the source at the same gauges and
   /// the same t; dt: [s] since the previous call (the request's dt); source_ramping: whether the
@@ -93,9 +106,11 @@ class ActiveAbsorption {
 
   std::uint64_t corrected_steps() const { return corrected_; }
   std::uint64_t skipped_non_finite() const { return skipped_; }  ///< boundary-steps skipped
-  double gain() const { return c_; }  ///< G [1/s]
+  double gain() const { return c_; }  ///< G [1/s] (the "linear" gain: its depth mean)
+  /// G at level j of the inlet (k = 0) or outlet (k = 1) line [1/s].
+  double gain_at(std::size_t k, std::size_t j) const;
   const std::array<double, 2>& delay() const { return delay_; }  ///< D in, out [s]
-  /// Whether the piston gain was asked for but no period was known (G = sqrt(g/d) then).
+  /// Whether the piston or linear gain was asked for but no period was known (G = sqrt(g/d) then).
   bool piston_without_period() const { return piston_without_period_; }
   const protocol::AbsorptionSettings& settings() const { return settings_; }
 
@@ -109,6 +124,8 @@ class ActiveAbsorption {
   protocol::AbsorptionSettings settings_;
   bool piston_without_period_ = false;
   double c_;              ///< G [1/s]: eqs. 15-16's factor
+  /// The "linear" gain's G(z_j) / c_ per level of the inlet [0] and outlet [1] line; empty: 1.
+  std::array<std::vector<double>, 2> profile_;
   double sign_;           ///< +1 / -1 from the flume's direction
   /// The errors of the last requests, to read e(t - D) from.
   struct DelayLine {
@@ -126,6 +143,10 @@ class ActiveAbsorption {
 /// The piston gain omega (sinh 2kd + 2kd) / (4 sinh^2 kd) [1/s] for angular frequency omega
 /// [rad/s], depth d [m], gravity g [m/s^2] (k from the linear dispersion relation).
 double piston_absorption_gain(double omega, double depth, double g);
+
+/// The linear wave's horizontal velocity per unit elevation at level z [m, up from still water;
+/// clamped to [-depth, 0]]: omega cosh k(z + d) / sinh kd [1/s] (k from the dispersion relation).
+double linear_absorption_gain(double omega, double depth, double g, double z);
 
 /// D of each boundary [s] for settings (see "Delay" above), the inlet (k = 0) and the outlet
 /// (k = 1): settings.delay[k], or with delay_travel_time[k] |gauge_x[k] - x_k| / c - dt_coupling

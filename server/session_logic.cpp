@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
@@ -208,7 +209,7 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
     bool no_period = false;
     const std::array<double, 2> delay = absorption_delays(*s.absorption, s, period, no_period);
     absorption_ = std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction,
-                                                     period, delay);
+                                                     period, delay, s.inlet.z, s.outlet.z);
     nlohmann::json a = absorption_described(*s.absorption);
     a["gain_per_s"] = absorption_->gain();
     a["delay_s"] = {delay[0], delay[1]};
@@ -218,13 +219,19 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
                               id_);
     }
     if (record_) record_->open_absorption(a);
-    logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s "
+    std::string levels;
+    if (s.absorption->gain == protocol::AbsorptionGain::linear && !s.outlet.z.empty() &&
+        !absorption_->piston_without_period()) {
+      levels = fmt::format(" (depth mean; at the outlet's levels {:.4g} to {:.4g} 1/s)",
+                           absorption_->gain_at(1, 0), absorption_->gain_at(1, s.outlet.z.size() - 1));
+    }
+    logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s{} "
                             "(sqrt(g/d) = {:.4g} 1/s)",
-                            id_, a.dump(), absorption_->gain(), std::sqrt(s.g / s.depth));
+                            id_, a.dump(), absorption_->gain(), levels, std::sqrt(s.g / s.depth));
     if (absorption_->piston_without_period()) {
-      logger("session")->warn("session {}: absorption gain \"piston\" needs the source's period "
+      logger("session")->warn("session {}: absorption gain {} needs the source's period "
                               "(\"T\" or \"Tp\"), which {} has none of: using sqrt(g/d)",
-                              id_, source_description.dump());
+                              id_, a["gain"].dump(), source_description.dump());
     }
   }
   if (!s.gauge_x.empty()) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "server/active_absorption.hpp"
+#include "wave_sources/linear_wave.hpp"
 
 namespace wavebroker::server {
 namespace {
@@ -75,6 +76,64 @@ TEST(ActiveAbsorption, GainIsShallowWaterPistonOrGiven) {
   s.gain = protocol::AbsorptionGain::given;
   s.gain_value = 3.5;
   EXPECT_EQ(ActiveAbsorption(s, kG, kD, +1, 1.2).gain(), 3.5);
+}
+
+// The "linear" gain against the project's Airy source (a separate implementation of the same
+// theory): an error wave of amplitude a = eta_WG - eta_AWAS under its crest moves each level with
+// u(z) = a omega cosh k(z + d) / sinh kd, so the correction at each level must be that u (outlet)
+// or minus it (inlet, eq. 15's sign).
+TEST(ActiveAbsorption, LinearGainMovesEachLevelAsTheLinearWave) {
+  protocol::AbsorptionSettings s = from_start();
+  s.gain = protocol::AbsorptionGain::linear;
+  const std::vector<double> z = {-0.39, -0.3, -0.2, -0.1, -0.01, 0.0};
+  const std::vector<double> z_above = {-0.4, 0.0, 0.03};  // a level above still water
+  ActiveAbsorption a(s, kG, kD, +1, 1.2, {0.0, 0.0}, z_above, z);
+  EXPECT_FALSE(a.piston_without_period());
+  const double amp = 0.01;
+  waves::LinearWave airy({.H = 2.0 * amp, .T = 1.2, .depth = kD, .g = kG});  // crest at x = t = 0
+  std::vector<double> u_in(z_above.size(), 0.0), u_out(z.size(), 0.0);
+  const auto c = a.correct(0.0, 0.01, std::vector{0.05 + amp, 0.02 + amp}, std::vector{0.05, 0.02},
+                           false, u_in, u_out);
+  ASSERT_TRUE(c.applied);
+  for (std::size_t j = 0; j < z.size(); ++j) {
+    EXPECT_NEAR(u_out[j], airy.u(0.0, z[j], 0.0), 1e-12) << "level z = " << z[j];
+  }
+  EXPECT_NEAR(u_in[0], -airy.u(0.0, -0.4, 0.0), 1e-12);  // the bed
+  EXPECT_NEAR(u_in[1], -airy.u(0.0, 0.0, 0.0), 1e-12);
+  EXPECT_EQ(u_in[2], u_in[1]);  // above still water: z = 0's factor
+  // Figures for the paper's flume (linear kd = 1.2980): G = omega / tanh kd = 6.079 1/s at still
+  // water, omega / sinh kd = 3.084 1/s at the bed, and gain() the depth mean omega / kd.
+  const double omega = 2.0 * std::acos(-1.0) / 1.2, kd = 1.2980124358624179;
+  EXPECT_NEAR(a.gain_at(1, 5), omega / std::tanh(kd), 1e-9);
+  EXPECT_NEAR(a.gain_at(0, 0), omega / std::sinh(kd), 1e-9);
+  EXPECT_NEAR(a.gain(), omega / kd, 1e-9);
+  EXPECT_NEAR(c.du_out, amp * omega / kd, 1e-12);  // the recorded du: the depth mean
+  // The depth mean of G(z) (trapezoid over 4001 levels) is gain().
+  double sum = 0.0;
+  const int n = 4000;
+  for (int j = 0; j <= n; ++j) {
+    const double g = linear_absorption_gain(omega, kD, kG, -kD + kD * j / n);
+    sum += (j == 0 || j == n) ? 0.5 * g : g;
+  }
+  EXPECT_NEAR(sum / n, a.gain(), 1e-6);
+}
+
+TEST(ActiveAbsorption, LinearGainInDeepWaterAndWithoutAPeriod) {
+  // T = 0.5 s in 40 m (kd = 644): G = omega e^{kz}, finite where cosh and sinh would overflow.
+  const double w = 2.0 * std::acos(-1.0) / 0.5, k = w * w / kG;
+  EXPECT_NEAR(linear_absorption_gain(w, 40.0, kG, -0.2), w * std::exp(-0.2 * k), 1e-9);
+  EXPECT_NEAR(linear_absorption_gain(w, 40.0, kG, -40.0), 0.0, 1e-12);
+  // Without the source's period: sqrt(g/d) at every level, and the warning's flag.
+  protocol::AbsorptionSettings s = from_start();
+  s.gain = protocol::AbsorptionGain::linear;
+  const std::vector<double> z = {-0.3, -0.1};
+  ActiveAbsorption a(s, kG, kD, +1, 0.0, {0.0, 0.0}, z, z);
+  EXPECT_TRUE(a.piston_without_period());
+  std::vector<double> u_in(2, 0.0), u_out(2, 0.0);
+  a.correct(0.0, 0.01, std::vector{0.06, 0.03}, std::vector{0.05, 0.02}, false, u_in, u_out);
+  EXPECT_NEAR(u_out[0], 0.01 * kC, 1e-15);
+  EXPECT_NEAR(u_out[1], 0.01 * kC, 1e-15);
+  EXPECT_NEAR(u_in[0], -0.01 * kC, 1e-15);
 }
 
 TEST(ActiveAbsorption, OutletMeasuredAboveTargetRaisesUOutByEq16) {

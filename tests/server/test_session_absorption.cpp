@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "server/active_absorption.hpp"
 #include "server/recorder.hpp"
 #include "support/frames.hpp"
 #include "wave_sources/linear_wave.hpp"
@@ -139,6 +140,25 @@ TEST(SessionAbsorption, PistonGainComesFromTheSourcesPeriod) {
   }
 }
 
+TEST(SessionAbsorption, LinearGainShapesTheCorrectionByTheScenesLevels) {
+  protocol::AbsorptionSettings a;
+  a.gain = protocol::AbsorptionGain::linear;
+  Driver plain(flume()), absorbing(absorbing_flume(a));
+  const double omega = 2.0 * std::acos(-1.0) / 1.2, d = absorbing.scene.depth;
+  for (int n = 0; n < 20; ++n) {
+    const auto p = plain.step(0.01, 0.02);
+    const auto r = absorbing.step(0.01, 0.02);
+    for (std::size_t i = 0; i < p.values.u_out.size(); ++i) {  // eq. 16 with G(z) at each level
+      const double g_z = linear_absorption_gain(omega, d, 9.81, absorbing.scene.outlet.z[i]);
+      EXPECT_NEAR(r.values.u_out[i], p.values.u_out[i] + 0.02 * g_z, 1e-12);
+    }
+    for (std::size_t i = 0; i < p.values.u_in.size(); ++i) {  // eq. 15
+      const double g_z = linear_absorption_gain(omega, d, 9.81, absorbing.scene.inlet.z[i]);
+      EXPECT_NEAR(r.values.u_in[i], p.values.u_in[i] - 0.01 * g_z, 1e-12);
+    }
+  }
+}
+
 TEST(SessionAbsorption, OnTargetGaugesLeaveUAsTheSourceGivesIt) {
   Driver plain(flume()), absorbing(absorbing_flume());
   for (int n = 0; n < 20; ++n) {
@@ -258,6 +278,10 @@ TEST(SessionAbsorption, HelloSettingsRoundTripThroughTheCodec) {
   EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
                 .scene.absorption->gain,
             protocol::AbsorptionGain::piston);
+  a.gain = protocol::AbsorptionGain::linear;
+  EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
+                .scene.absorption->gain,
+            protocol::AbsorptionGain::linear);
   a.gain = protocol::AbsorptionGain::given;
   a.gain_value = 3.25;
   const auto g = protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))));

@@ -164,6 +164,8 @@ TEST(CaseRun, CoupledCaseOffTheLatticeOrTheStillWaterLevelIsRefused) {
   j["coupling"]["absorption"] = {{"gain", "piston"}};
   ASSERT_TRUE(read_case(j).coupling.absorption);
   EXPECT_EQ(read_case(j).coupling.absorption->gain, protocol::AbsorptionGain::piston);
+  j["coupling"]["absorption"] = {{"gain", "linear"}};
+  EXPECT_EQ(read_case(j).coupling.absorption->gain, protocol::AbsorptionGain::linear);
   j["coupling"]["absorption"] = {{"gain", 4.5}};
   EXPECT_EQ(read_case(j).coupling.absorption->gain_value, 4.5);
   j["coupling"]["absorption"] = {{"gain", -4.5}};
