@@ -24,6 +24,8 @@
   *_ramp6  any mode with the broker's Stokes-5 wave ramped up over 6 periods (not 2).
   *_abs0, *_abs6T  any mode with the absorption's corrections from t = 0 (during the ramp) or
            from t = 6 T, not from the ramp's end: is the decay's hump the corrections' start-up?
+  *_lingain  any mode with the absorption's "linear" gain: G(z) = omega cosh k(z + d) / sinh kd
+           at each level (server/active_absorption.hpp) instead of the paper's sqrt(g/d).
   *_noshift  speed, fine, long without particle shifting (the example's physics before
            2026-12-21), the baselines of the shifting report.
   coarse, coarse_noshift  dp = 0.04 m, 4 m, 30 periods, 1 thread, with and without shifting:
@@ -36,6 +38,8 @@
   long_delay_out_a0.0025  the same with alpha = 0.0025 (the example's 0.005 halved).
   long_delay_out_lenL  long_delay_out in a domain L m long (e.g. len2, len6) with gauges every
            0.25 m: does the decay's hump move with the domain's length?
+  long_delay_out_sponge  long_delay_out in a 7 m domain with a damping zone over 4.2-6.6 m
+           (beta = 10 1/s) and gauges every 0.25 m: the first 4 m without an open outlet near.
   fine_dwg16_delay_out  as fine_dwg16 with the outlet delay.
   fine_dwg16_long  as fine_dwg16 over 30 periods (74 min on 2 threads, run it alone): does
            the K_D met over 10 periods hold, and the count, drift and reflection targets?
@@ -52,6 +56,8 @@ Usage: /usr/bin/python3 scripts/flume_validation.py OUT_DIR MODE [MODE ...]
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-shifting docs/validation/flume_shifting
        /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-windows DOCS_STEM NAME [NAME ...]
            (per 4-period window of the runs OUT_DIR/NAME: K_D, K_R, RMS, the decay mu; any mode)
+       /usr/bin/python3 scripts/flume_validation.py OUT_DIR --report-ranges DOCS_STEM NAME [NAME ...]
+           (the decay mu over fixed stretches of the first 4 m, e.g. against long_delay_out_sponge)
 FLUME_THREADS=N overrides a mode's thread count, FLUME_PERIODS=N its length. Each mode leaves OUT_DIR/<name>/ (case, logs,
 gauges.csv, diagnostics.csv, broker.h5) and
 OUT_DIR/<name>.json (wall time, exit code); --report reads what is there and writes the tables.
@@ -121,10 +127,14 @@ def absorption_from(t0):  # the corrections from t0 [s] rather than from the ram
     return change
 
 
+def linear_gain(v):  # eqs. 15-16 with the linear wave's depth profile G(z), not sqrt(g/d)
+    v["case"]["coupling"]["absorption"]["gain"] = "linear"
+
+
 # "<mode><suffix>": the mode's run with one change (suffixes stack, the last applied last)
 SUFFIXES = {"_line": add_line, "_vtk": add_vtk, "_mt": zero_mass_transport, "_halfH": half_height,
             "_noshift": no_shifting, "_noinabs": no_inlet_absorption, "_ramp6": ramp6,
-            "_abs0": absorption_from(0.0), "_abs6T": absorption_from(6 * T)}
+            "_abs0": absorption_from(0.0), "_abs6T": absorption_from(6 * T), "_lingain": linear_gain}
 
 
 def variant(mode):
@@ -191,6 +201,14 @@ def variant(mode):
         k["absorption"]["delay"] = {"outlet": "travel_time"}
         k["gauges_x"] += [x for x in REFL_X if x < length - 0.3]
         k["gauges_x"] += [0.25 * j for j in range(1, int(length / 0.25)) if 0.25 * j not in k["gauges_x"]]
+        v["case"]["output"]["diagnostics_every"] = 0.05
+        return v, 1
+    if mode == "long_delay_out_sponge":  # the outlet 3 m further on behind a damping zone
+        v = fs.variant(mode, dp=0.02, length=7.0, periods=30)
+        k = v["case"]["coupling"]
+        k["absorption"]["delay"] = {"outlet": "travel_time"}
+        k["gauges_x"] = [0.25 * j for j in range(1, 28) if 0.25 * j < 6.7]
+        v["case"]["damping"] = [{"x_begin": 4.2, "x_end": 6.6, "beta": 10}]
         v["case"]["output"]["diagnostics_every"] = 0.05
         return v, 1
     if mode in ("long", "noabs", "long_mdbc"):
@@ -262,6 +280,8 @@ def main():
         return report_gauge_distance(out_dir, sys.argv[3])
     if len(sys.argv) > 4 and sys.argv[2] == "--report-windows":
         return report_windows(out_dir, sys.argv[3], sys.argv[4:])
+    if len(sys.argv) > 4 and sys.argv[2] == "--report-ranges":
+        return report_ranges(out_dir, sys.argv[3], sys.argv[4:])
     for mode in sys.argv[2:]:
         v, threads = variant(mode)
         threads = int(os.environ.get("FLUME_THREADS", threads))  # e.g. 1 to run two modes side by side
@@ -932,6 +952,73 @@ def kd_cells(w):
     return " | ".join("-" if math.isnan(k) else f"{k:.3f}" for k in kd)
 
 
+def fit_starts(rows):
+    """The starts [s] of the decay fits' 4-period windows: every 2 periods from 4.8 s."""
+    t_end = float(rows[-1]["t_wg"])
+    starts = []
+    while 4.8 + 2 * T * len(starts) + 4 * T <= t_end + 0.02:
+        starts.append(4.8 + 2 * T * len(starts))
+    return starts
+
+
+RANGES = ((0.2, 4.0), (0.5, 2.0), (2.0, 4.0), (0.5, 3.5))  # [m], the first 4 m of any domain
+AMPLITUDE_X = (0.75, 1.75, 2.75, 3.75)
+
+
+def range_lines(run_dir):
+    """The decay μ fitted over fixed stretches of the first 4 m (wave_fit over the gauges in
+    each, WG_in left out by the bounds), whatever the domain's length: per 4-period window every
+    2 periods from 4.8 s, with K_R of the 0.2-4 m fit and the first harmonic over the target's
+    at AMPLITUDE_X."""
+    rows = rows_of(os.path.join(run_dir, "gauges.csv"))
+    xs, wl = gauge_positions(run_dir), source_wavelength(run_dir)
+    starts = fit_starts(rows)
+    head = "| over x [m] | gauges | " + " | ".join(f"{t:.1f}" for t in starts) + " |"
+    lines = [head, "|---|---:|" + "---:|" * len(starts)]
+    for a, b in RANGES:
+        g = {n: x for n, x in xs.items() if a - 0.01 <= x <= b + 0.01}
+        fits = [wave_fit(rows, g, t, 4 * T, wl, skip=()) for t in starts]
+        lines.append(f"| μ [1/m], {a:g}-{b:g} | {len(g)} | " +
+                     " | ".join(f"{f['mu']:.3f}" for f in fits) + " |")
+        if (a, b) == RANGES[0]:
+            k_r = " | ".join(f"{100 * f['k_r']:.1f}" for f in fits)
+            singles = [f["single"] for f in fits]
+    lines.append(f"| K_R [%], {RANGES[0][0]:g}-{RANGES[0][1]:g} | | {k_r} |")
+    for x in AMPLITUDE_X:
+        n = next((n for n, xn in xs.items() if abs(xn - x) < 0.01), None)
+        cells = " | ".join("-" if n is None else f"{s[n]:.3f}" for s in singles)
+        lines.append(f"| first harmonic / target at {x:g} | | {cells} |")
+    return lines
+
+
+def report_ranges(out_dir, docs, names):
+    """range_lines for each named run of out_dir, written to docs.md."""
+    parts = [f"# Coupled empty flume: the decay over fixed stretches, {', '.join(names)}", "",
+             "Generated by `scripts/flume_validation.py OUT --report-ranges " +
+             f"{os.path.basename(docs)} {' '.join(names)}`. μ: the incident wave's decay rate "
+             "(`wave_fit`: an incident wave decaying along x and a reflected one) over the gauges "
+             "in each stretch of the first 4 m, in 4-period windows (columns: their start [s]); "
+             "K_R the reflected over the incident amplitude of the first row's fit; the first "
+             "harmonic's amplitude over the target's at single gauges. Each section is one run, "
+             "named by its mode (the script's docstring)."]
+    for name in names:
+        d = os.path.join(out_dir, name)
+        parts += ["", f"## {name}", ""]
+        if not os.path.exists(os.path.join(d, "gauges.csv")):
+            parts.append("not run")
+            continue
+        with open(os.path.join(d, "case.json")) as f:
+            c = json.load(f)
+        extra = "".join(f", damping zone {z['x_begin']:g}-{z['x_end']:g} m (beta {z['beta']:g} 1/s)"
+                        for z in c.get("damping", []))
+        parts += [f"dp = {c['dp']:g} m, thresholds at {c['coupling']['inlet_x']:g} and "
+                  f"{c['coupling']['outlet_x']:g} m{extra}.", ""] + range_lines(d)
+    text = "\n".join(parts) + "\n"
+    with open(docs + ".md", "w") as f:
+        f.write(text)
+    print(text)
+
+
 def window_lines(run_dir, t0=7.2, span=4):
     """A markdown table of consecutive `span`-period windows from t0: K_D at WG_in, L/4, L/2,
     3L/4, WG_out (the sweep's G1..G3), K_R from the three reflection gauges where the run has
@@ -951,10 +1038,7 @@ def window_lines(run_dir, t0=7.2, span=4):
         rms = fs.rms_error(w, H)
         kr = f"{k_r[round(a, 2)]:.1f}" if round(a, 2) in k_r else "-"
         lines.append(f"| {a:.1f} | " + kd_cells(w) + f" | {kr} | {rms:.3f} |")
-    t_end = float(rows[-1]["t_wg"])
-    starts = []
-    while 4.8 + 2 * T * len(starts) + 4 * T <= t_end + 0.02:
-        starts.append(4.8 + 2 * T * len(starts))
+    starts = fit_starts(rows)
 
     def mu_series(gauges):
         fits = [wave_fit(rows, gauges, t, 4 * T, wl) for t in starts]
