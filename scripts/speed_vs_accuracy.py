@@ -330,7 +330,7 @@ def chart(results):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
-    panels = [("flume", "rms", "RMS η error at x = 2 m / H (1 m in the 2 m domain; phase-aligned, last 4 periods)", "Empty flume"),
+    panels = [("flume", "rms", "RMS η error / H at x = 2 m (1 m in the 2 m domain), last 4 periods", "Empty flume"),
               ("box", "heave_rms", "heave error RMS [m] (against Ren et al. 2015)", "Floating box (section 5)")]
     style = {("coupled", False): ("o", "C0", "coupled, one-way"), ("coupled", True): ("s", "C2", "coupled, two-way"),
              ("full", False): ("^", "C3", "full SPH flume")}
@@ -341,7 +341,8 @@ def chart(results):
             m, c, lab = style[(r["mode"], r["two_way"])]
             ax.plot(r["s_per_s"], r[key], m, color=c, label=None if lab in seen else lab)
             seen.add(lab)
-            ax.annotate(f"{r['source']}, dp {r['dp']}, {r['length']:g} m\n{r['particles']} particles",
+            blend = (", nudged" if "nudged" in r["name"] else ", overwrite") if r["two_way"] else ""
+            ax.annotate(f"{r['source']}{blend}, dp {r['dp']}, {r['length']:g} m\n{r['particles']} particles",
                         (r["s_per_s"], r[key]), fontsize=7, xytext=(4, 4), textcoords="offset points")
         if rs:
             front = pareto([(r["s_per_s"], r[key]) for r in rs])

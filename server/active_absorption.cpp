@@ -80,7 +80,7 @@ ActiveAbsorption::ActiveAbsorption(const protocol::AbsorptionSettings& settings,
   const bool known = period > 0.0 && std::isfinite(period);
   const double omega = known ? 2.0 * std::numbers::pi / period : 0.0;
   if (settings.gain == AbsorptionGain::piston || settings.gain == AbsorptionGain::linear) {
-    piston_without_period_ = !known;
+    gain_without_period_ = !known;
   }
   if (settings.gain == AbsorptionGain::piston && known) {
     c_ = piston_absorption_gain(omega, depth, g);

@@ -111,7 +111,7 @@ class ActiveAbsorption {
   double gain_at(std::size_t k, std::size_t j) const;
   const std::array<double, 2>& delay() const { return delay_; }  ///< D in, out [s]
   /// Whether the piston or linear gain was asked for but no period was known (G = sqrt(g/d) then).
-  bool piston_without_period() const { return piston_without_period_; }
+  bool gain_without_period() const { return gain_without_period_; }
   const protocol::AbsorptionSettings& settings() const { return settings_; }
 
  private:
@@ -122,7 +122,7 @@ class ActiveAbsorption {
   };
 
   protocol::AbsorptionSettings settings_;
-  bool piston_without_period_ = false;
+  bool gain_without_period_ = false;
   double c_;              ///< G [1/s]: eqs. 15-16's factor
   /// The "linear" gain's G(z_j) / c_ per level of the inlet [0] and outlet [1] line; empty: 1.
   std::array<std::vector<double>, 2> profile_;

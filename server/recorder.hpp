@@ -8,6 +8,7 @@
 //     events                                        variable-length strings ("t=1.2 swap ...")
 //     du_in, du_out [m/s]                           N rows, only with active absorption: the
 //                                                   correction added to every u_in / u_out level
+//                                                   (with the "linear" gain its depth mean)
 //     checks/   attributes: window [s], h [m]       one row per accuracy-check window (gauges only)
 //       t_begin, t_end [s], reflection_in [-]                                         M rows
 //       samples, non_finite [u64], rms_error, max_error, mean_error, rms_target,

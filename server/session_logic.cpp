@@ -221,14 +221,14 @@ void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_desc
     if (record_) record_->open_absorption(a);
     std::string levels;
     if (s.absorption->gain == protocol::AbsorptionGain::linear && !s.outlet.z.empty() &&
-        !absorption_->piston_without_period()) {
+        !absorption_->gain_without_period()) {
       levels = fmt::format(" (depth mean; at the outlet's levels {:.4g} to {:.4g} 1/s)",
                            absorption_->gain_at(1, 0), absorption_->gain_at(1, s.outlet.z.size() - 1));
     }
     logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s{} "
                             "(sqrt(g/d) = {:.4g} 1/s)",
                             id_, a.dump(), absorption_->gain(), levels, std::sqrt(s.g / s.depth));
-    if (absorption_->piston_without_period()) {
+    if (absorption_->gain_without_period()) {
       logger("session")->warn("session {}: absorption gain {} needs the source's period "
                               "(\"T\" or \"Tp\"), which {} has none of: using sqrt(g/d)",
                               id_, a["gain"].dump(), source_description.dump());

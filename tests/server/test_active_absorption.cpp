@@ -64,14 +64,14 @@ TEST(ActiveAbsorption, GainIsShallowWaterPistonOrGiven) {
   s.gain = protocol::AbsorptionGain::piston;
   ActiveAbsorption piston(s, kG, kD, +1, 1.2);
   EXPECT_NEAR(piston.gain(), 4.22343, 1e-5);
-  EXPECT_FALSE(piston.piston_without_period());
+  EXPECT_FALSE(piston.gain_without_period());
   Lines l;
   const auto c = piston.correct(0.0, 0.01, std::vector{0.06, 0.02}, std::vector{0.05, 0.03},
                                 false, l.u_in, l.u_out);
   EXPECT_NEAR(c.du_in, -0.01 * 4.22343, 1e-6);   // eq. 15 with G
   EXPECT_NEAR(c.du_out, -0.01 * 4.22343, 1e-6);  // eq. 16 with G
   ActiveAbsorption no_period(s, kG, kD, +1, 0.0);
-  EXPECT_TRUE(no_period.piston_without_period());
+  EXPECT_TRUE(no_period.gain_without_period());
   EXPECT_NEAR(no_period.gain(), kC, 1e-15);
   s.gain = protocol::AbsorptionGain::given;
   s.gain_value = 3.5;
@@ -88,7 +88,7 @@ TEST(ActiveAbsorption, LinearGainMovesEachLevelAsTheLinearWave) {
   const std::vector<double> z = {-0.39, -0.3, -0.2, -0.1, -0.01, 0.0};
   const std::vector<double> z_above = {-0.4, 0.0, 0.03};  // a level above still water
   ActiveAbsorption a(s, kG, kD, +1, 1.2, {0.0, 0.0}, z_above, z);
-  EXPECT_FALSE(a.piston_without_period());
+  EXPECT_FALSE(a.gain_without_period());
   const double amp = 0.01;
   waves::LinearWave airy({.H = 2.0 * amp, .T = 1.2, .depth = kD, .g = kG});  // crest at x = t = 0
   std::vector<double> u_in(z_above.size(), 0.0), u_out(z.size(), 0.0);
@@ -128,7 +128,7 @@ TEST(ActiveAbsorption, LinearGainInDeepWaterAndWithoutAPeriod) {
   s.gain = protocol::AbsorptionGain::linear;
   const std::vector<double> z = {-0.3, -0.1};
   ActiveAbsorption a(s, kG, kD, +1, 0.0, {0.0, 0.0}, z, z);
-  EXPECT_TRUE(a.piston_without_period());
+  EXPECT_TRUE(a.gain_without_period());
   std::vector<double> u_in(2, 0.0), u_out(2, 0.0);
   a.correct(0.0, 0.01, std::vector{0.06, 0.03}, std::vector{0.05, 0.02}, false, u_in, u_out);
   EXPECT_NEAR(u_out[0], 0.01 * kC, 1e-15);
