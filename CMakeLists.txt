@@ -30,6 +30,8 @@ if(WAVEBROKER_PROTOCOL_ONLY)
   return()
 endif()
 
+add_subdirectory(client)
+
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)            # Asio is header-only
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

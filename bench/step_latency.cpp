@@ -31,7 +31,7 @@
 #include "server/embedded_broker.hpp"
 #include "server/recorder.hpp"
 #include "server/session_logic.hpp"
-#include "sph_client/coupling_client.hpp"
+#include "client/coupling_client.hpp"
 
 namespace {
 

@@ -4,3 +4,4 @@ add_library(wb_common STATIC
 )
 target_include_directories(wb_common PUBLIC ${WAVEBROKER_ROOT})
 target_link_libraries(wb_common PUBLIC nlohmann_json::nlohmann_json)
+set_target_properties(wb_common PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -7,3 +7,5 @@ add_library(wb_protocol STATIC
 )
 target_include_directories(wb_protocol PUBLIC ${WAVEBROKER_ROOT})
 target_link_libraries(wb_protocol PUBLIC wb_common nlohmann_json::nlohmann_json)
+# Linked into the shared client library (client/).
+set_target_properties(wb_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)

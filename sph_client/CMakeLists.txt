@@ -1,9 +1,7 @@
-# sph_client: the coupling client library an SPH solver links to, the SPH core (sph/, no
-# networking), the stand-alone case runner (case/: case files, geometry, outputs), and the
-# sph_client executable.
-add_library(wb_sph_client STATIC
-  coupling_client.cpp
-  stand_in.cpp
+# sph_client: the SPH core (sph/: kernel, equations, solver, open boundaries, bodies; no
+# networking, no files), the case runner (case/: case files, geometry, outputs, the run loop and
+# its coupling to the broker through the client library) and the sph_client executable.
+add_library(wb_sph STATIC
   sph/tait_eos.cpp
   sph/cell_list.cpp
   sph/interaction.cpp
@@ -20,7 +18,15 @@ add_library(wb_sph_client STATIC
   sph/boundary_values.cpp
   sph/buffer_zone.cpp
   sph/open_boundary.cpp
+)
+target_include_directories(wb_sph PUBLIC ${WAVEBROKER_ROOT})
+target_link_libraries(wb_sph PUBLIC wb_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+add_library(wb_sph_client STATIC
+  stand_in.cpp
   case/geometry.cpp
+  case/case_keys.cpp
+  case/case_physics.cpp
   case/case_file.cpp
   case/vtk_writer.cpp
   case/table_output.cpp
@@ -29,8 +35,8 @@ add_library(wb_sph_client STATIC
   case/floating_bodies.cpp
 )
 target_include_directories(wb_sph_client PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(wb_sph_client PUBLIC wb_protocol wb_wave_sources wb_common spdlog::spdlog Eigen3::Eigen
-  OpenMP::OpenMP_CXX ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
+target_link_libraries(wb_sph_client PUBLIC wb_sph wb_coupling_client wb_protocol wb_wave_sources
+  wb_common spdlog::spdlog ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 
 add_executable(sph_client main.cpp)
 target_link_libraries(sph_client PRIVATE wb_sph_client CLI11::CLI11)

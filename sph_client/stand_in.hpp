@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "protocol/messages.hpp"
-#include "sph_client/coupling_client.hpp"
+#include "client/coupling_client.hpp"
 
 namespace wavebroker::client {
 

@@ -28,6 +28,7 @@ target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROK
 wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp
         server/test_active_absorption.cpp server/test_accuracy_monitor.cpp server/test_session_absorption.cpp
         server/test_wave_arrival.cpp server/test_two_way_coupling.cpp server/test_scene_plan.cpp)
+wb_test(test_client client/test_c_api.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 target_compile_definitions(test_e2e PRIVATE
   WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"
@@ -35,3 +36,8 @@ target_compile_definitions(test_e2e PRIVATE
   PYTHON3_EXE="${Python3_EXECUTABLE}"
   PYTHON_CLIENT="${WAVEBROKER_ROOT}/examples/python_client.py")
 add_dependencies(test_e2e wavebroker sph_client)
+
+# The client library as a user gets it: installed, and linked by programs outside the tree.
+add_test(NAME InstalledClient.CAndCppProgramsLinkOnlyTheInstalledPackage
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_installed_client.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(InstalledClient.CAndCppProgramsLinkOnlyTheInstalledPackage PROPERTIES TIMEOUT 300)

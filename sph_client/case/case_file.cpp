@@ -9,6 +9,9 @@
 
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
+#include "common/number_text.hpp"
+#include "sph_client/case/case_keys.hpp"
+#include "sph_client/case/case_physics.hpp"
 #include "protocol/codec.hpp"
 #include "wave_sources/piston_wavemaker.hpp"
 #include "wave_sources/time_series.hpp"
@@ -18,58 +21,6 @@ namespace wavebroker::sph {
 namespace {
 
 constexpr std::size_t kMaxShapes = 10000, kMaxPoints = 100000, kMaxGauges = 1000;
-
-double positive(const JsonFields& f, const char* key) {
-  const double v = f.number(key);
-  if (!(v > 0.0) || !std::isfinite(v)) f.fail(key, "expected a positive number");
-  return v;
-}
-
-double positive_or(const JsonFields& f, const char* key, double fallback) {
-  return f.has(key) ? positive(f, key) : fallback;
-}
-
-double non_negative_or(const JsonFields& f, const char* key, double fallback) {
-  if (!f.has(key)) return fallback;
-  const double v = f.number(key);
-  if (!(v >= 0.0) || !std::isfinite(v)) f.fail(key, "expected a number >= 0");
-  return v;
-}
-
-Vec<2> vec2(const JsonFields& f, const char* key) {
-  const auto v = f.numbers(key, 2);
-  if (v.size() != 2) f.fail(key, "expected [x, z]");
-  const Vec<2> x(v[0], v[1]);
-  if (!x.allFinite()) f.fail(key, "expected finite numbers");
-  return x;
-}
-
-std::vector<Vec<2>> points(const JsonFields& f, const char* key) {
-  const auto& arr = f.any(key);
-  if (!arr.is_array() || arr.size() > kMaxPoints) f.fail(key, "expected an array of [x, z] points");
-  std::vector<Vec<2>> out;
-  for (std::size_t k = 0; k < arr.size(); ++k) {
-    const auto& p = arr[k];
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      f.fail(key, "point " + std::to_string(k) + ": expected [x, z]");
-    }
-    out.emplace_back(p[0].get<double>(), p[1].get<double>());
-  }
-  return out;
-}
-
-template <class E>
-E choice(const JsonFields& f, const char* key, E fallback,
-         std::initializer_list<std::pair<const char*, E>> options) {
-  if (!f.has(key)) return fallback;
-  const std::string v = f.string(key);
-  std::string names;
-  for (const auto& [name, value] : options) {
-    if (v == name) return value;
-    names += names.empty() ? name : std::string(", ") + name;
-  }
-  f.fail(key, "unknown value \"" + v + "\" (expected one of " + names + ")");
-}
 
 Shape2 read_shape(const nlohmann::json& j, const std::string& where, bool fluid) {
   const JsonFields f(j, where);
@@ -84,7 +35,7 @@ Shape2 read_shape(const nlohmann::json& j, const std::string& where, bool fluid)
   } else if (kind == "polygon") {
     s.kind = Shape2::Kind::polygon;
     fluid ? f.only({"shape", "points", "velocity"}) : f.only({"shape", "points"});
-    s.points = points(f, "points");
+    s.points = points(f, "points", kMaxPoints);
   } else if (!fluid && kind == "tank") {
     s.kind = Shape2::Kind::tank;
     f.only({"shape", "lower", "upper", "layers"});
@@ -93,7 +44,7 @@ Shape2 read_shape(const nlohmann::json& j, const std::string& where, bool fluid)
   } else if (!fluid && kind == "line") {
     s.kind = Shape2::Kind::line;
     f.only({"shape", "points", "layers", "side"});
-    s.points = points(f, "points");
+    s.points = points(f, "points", kMaxPoints);
     s.left_side = choice<bool>(f, "side", false, {{"right", false}, {"left", true}});
   } else {
     f.fail("shape", "unknown shape \"" + kind + "\" (expected " +
@@ -274,8 +225,9 @@ BodyCase read_body(const nlohmann::json& j, const std::string& where, Shape2& sh
 
 CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std::string& base_dir) {
   const JsonFields f(j, where);
-  f.only({"name", "dimension", "dp", "smoothing", "physics", "time", "geometry", "domain",
-          "gauges", "output", "stop_on_lost", "description", "coupling", "bodies", "damping"});
+  f.only({"name", "description", "dimension", "dp", "preset", "smoothing", "physics", "time",
+          "geometry", "domain", "gauges", "output", "stop_on_lost", "coupling", "bodies",
+          "damping"});
   CaseSpec c;
   c.name = f.string_or("name", "case");
   if (f.has("dimension") && f.number("dimension") != 2.0) {
@@ -285,22 +237,6 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
   if (f.has("stop_on_lost")) {
     if (!f.any("stop_on_lost").is_boolean()) f.fail("stop_on_lost", "expected true or false");
     c.stop_on_lost = f.any("stop_on_lost").get<bool>();
-  }
-
-  // Smoothing length: exactly one of h [m], h_over_dp, coefh (DualSPHysics: h = coefh sqrt(2) dp).
-  double h = 2.0 * dp;
-  if (f.has("smoothing")) {
-    const JsonFields s(f.object("smoothing"), f.path("smoothing"));
-    s.only({"h", "h_over_dp", "coefh"});
-    const int given = int(s.has("h")) + int(s.has("h_over_dp")) + int(s.has("coefh"));
-    if (given != 1) s.fail("h", "give exactly one of h [m], h_over_dp, coefh");
-    if (s.has("h")) h = positive(s, "h");
-    if (s.has("h_over_dp")) h = positive(s, "h_over_dp") * dp;
-    if (s.has("coefh")) h = positive(s, "coefh") * std::sqrt(2.0) * dp;
-  }
-  c.h_over_dp = h / dp;
-  if (c.h_over_dp < 1.0 || c.h_over_dp > 4.0) {
-    f.fail("smoothing", "h/dp = " + std::to_string(c.h_over_dp) + " is outside 1-4");
   }
 
   // Geometry (read before physics: h_swl defaults to the fluid regions' height).
@@ -326,95 +262,17 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
     }
   }
 
-  // Physics.
-  auto& prm = c.solver.interaction;
-  prm.h = h;
-  double gravity = 9.81;
-  double c0 = 0.0, coefsound = 20.0;
-  {
-    const nlohmann::json empty = nlohmann::json::object();
-    const JsonFields p(f.has("physics") ? f.object("physics") : empty, f.path("physics"));
-    p.only({"rho0", "gamma", "g", "c0", "coefsound", "h_swl", "expected_velocity",
-            "viscosity_alpha", "visco_bound_factor", "viscosity_sound_speed", "delta_sph",
-            "delta_sph_form", "delta_sph_near_boundary", "wall_correction",
-            "clamp_wall_density", "max_density_deviation", "shifting",
-            "shifting_free_surface"});
-    prm.eos.rho0 = positive_or(p, "rho0", 1000.0);
-    prm.eos.gamma = positive_or(p, "gamma", 7.0);
-    gravity = positive_or(p, "g", 9.81);
-    if (p.has("c0") && p.has("coefsound")) p.fail("c0", "give c0 or coefsound, not both");
-    c0 = p.has("c0") ? positive(p, "c0") : 0.0;
-    coefsound = positive_or(p, "coefsound", 20.0);
-    if (!p.has("h_swl") && !(z_hi > z_lo && std::isfinite(z_hi - z_lo))) {
-      g.fail("fluid", "the fluid regions have no height (needed for c0 unless physics.h_swl is given)");
-    }
-    c.h_swl = positive_or(p, "h_swl", z_hi - z_lo);
-    c.expected_velocity = positive_or(p, "expected_velocity", std::sqrt(2.0 * gravity * c.h_swl));
-    prm.viscosity.alpha = non_negative_or(p, "viscosity_alpha", 0.01);
-    prm.visco_bound_factor = non_negative_or(p, "visco_bound_factor", 1.0);
-    using Speed = InteractionParams<2>::ViscositySoundSpeed;
-    prm.visc_sound_speed = choice<Speed>(p, "viscosity_sound_speed", Speed::reference_c0,
-                                         {{"c0", Speed::reference_c0}, {"pair_mean", Speed::pair_mean}});
-    prm.delta_sph.delta = non_negative_or(p, "delta_sph", 0.1);
-    prm.delta_sph.form = choice<DeltaSph::Form>(
-        p, "delta_sph_form", DeltaSph::Form::molteni_colagrossi,
-        {{"molteni_colagrossi", DeltaSph::Form::molteni_colagrossi},
-         {"fourtakas", DeltaSph::Form::fourtakas}});
-    prm.delta_sph.near_boundary = choice<DeltaSph::NearBoundary>(
-        p, "delta_sph_near_boundary", DeltaSph::NearBoundary::off_for_particle,
-        {{"off_for_particle", DeltaSph::NearBoundary::off_for_particle},
-         {"skip_pairs", DeltaSph::NearBoundary::skip_pairs}});
-    if (p.has("wall_correction")) {
-      const auto& w = p.any("wall_correction");
-      if (w.is_string() && w.get<std::string>() == "bodies") {
-        c.solver.wall_correction.enabled = true;  // the walls' ghosts are dropped (case_run)
-        c.wall_correction_bodies_only = true;
-      } else if (w.is_boolean()) {
-        c.solver.wall_correction.enabled = w.get<bool>();
-      } else {
-        p.fail("wall_correction", "expected true, false or \"bodies\"");
-      }
-    }
-    if (p.has("clamp_wall_density")) {
-      if (!p.any("clamp_wall_density").is_boolean()) p.fail("clamp_wall_density", "expected true or false");
-      c.solver.clamp_wall_density = p.any("clamp_wall_density").get<bool>();
-    }
-    c.solver.max_density_deviation = positive_or(p, "max_density_deviation", 0.5);
-    c.solver.shifting.coefficient = non_negative_or(p, "shifting", 0.0);
-    c.solver.shifting.free_surface_threshold = non_negative_or(p, "shifting_free_surface", 0.0);
-  }
-  prm.gravity = Vec<2>(0.0, -gravity);
-  prm.eos.c0 = c0 > 0.0 ? c0 : speed_of_sound(coefsound, gravity, c.h_swl);
-  if (prm.eos.c0 < 10.0 * c.expected_velocity) {
-    c.warnings.push_back("c0 = " + std::to_string(prm.eos.c0) + " m/s is under 10x the largest "
-                         "expected velocity " + std::to_string(c.expected_velocity) +
-                         " m/s: density will vary by more than 1 %");
-  }
-  c.geometry.g = gravity;
-  c.geometry.eos = prm.eos;
-
-  // Time.
-  {
-    const JsonFields t(f.object("time"), f.path("time"));
-    t.only({"t_end", "scheme", "cfl", "verlet_euler_every", "dt_min", "dt_max"});
-    c.t_end = positive(t, "t_end");
-    using Scheme = SolverConfig<2>::Scheme;
-    c.solver.scheme = choice<Scheme>(t, "scheme", Scheme::symplectic,
-                                     {{"symplectic", Scheme::symplectic}, {"verlet", Scheme::verlet}});
-    c.solver.time_step.cfl = positive_or(t, "cfl", 0.2);
-    c.solver.time_step.dt_min = non_negative_or(t, "dt_min", 0.0);
-    c.solver.time_step.dt_max = positive_or(t, "dt_max", std::numeric_limits<double>::infinity());
-    if (t.has("verlet_euler_every")) {
-      const double n = t.number("verlet_euler_every");
-      if (!(n >= 1.0 && n <= 1e6 && n == std::floor(n))) t.fail("verlet_euler_every", "expected an integer >= 1");
-      c.solver.verlet_euler_every = static_cast<int>(n);
-    }
-    try {
-      c.solver.time_step.validate();
-    } catch (const InputError& e) {
-      t.fail("cfl", e.what());
-    }
-  }
+  // Physics, smoothing and time (case_physics.hpp).
+  const PhysicsPreset& preset = physics_preset(f);
+  c.preset = preset.name;
+  const PhysicsInfo info = read_physics(f, preset, {dp, z_hi - z_lo}, c.solver);
+  c.h_over_dp = info.h_over_dp;
+  c.h_swl = info.h_swl;
+  c.expected_velocity = info.expected_velocity;
+  c.t_end = info.t_end;
+  c.warnings.insert(c.warnings.end(), info.warnings.begin(), info.warnings.end());
+  c.geometry.g = -c.solver.interaction.gravity[1];
+  c.geometry.eos = c.solver.interaction.eos;
 
   if (f.has("domain")) {
     const JsonFields d(f.object("domain"), f.path("domain"));
@@ -480,7 +338,7 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
 
   if (f.has("coupling")) {
     const JsonFields k(f.object("coupling"), f.path("coupling"));
-    k.only({"depth", "z_bed", "inlet_x", "outlet_x", "layers", "gauge_offset_dp", "gauge_offset",
+    k.only({"depth", "z_bed", "inlet_x", "outlet_x", "layers", "gauge_offset",
             "dt", "gauges_x", "source", "absorption", "two_way"});
     auto& cp = c.coupling;
     cp.enabled = true;
@@ -496,15 +354,12 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       if (!(L >= 1.0 && L <= 64.0 && L == std::floor(L))) k.fail("layers", "expected an integer 1-64");
       cp.layers = static_cast<int>(L);
     }
-    // WG_in / WG_out: in dp (the paper's 8 dp), or in metres, which a --case-dp run keeps (the
-    // flume's K_D at dp = 0.01 m: 0.92 with 8 dp = 0.08 m, 0.97 with 0.16 m; open_boundaries.md)
-    if (k.has("gauge_offset") && k.has("gauge_offset_dp")) {
-      k.fail("gauge_offset", "give gauge_offset [m] or gauge_offset_dp [dp], not both");
-    }
-    cp.gauge_offset_dp = k.has("gauge_offset") ? positive(k, "gauge_offset") / c.geometry.dp
-                                               : positive_or(k, "gauge_offset_dp", 8.0);
-    if (!(2.0 * cp.gauge_offset_dp * c.geometry.dp < cp.outlet_x - cp.inlet_x)) {
-      k.fail(k.has("gauge_offset") ? "gauge_offset" : "gauge_offset_dp",
+    // WG_in / WG_out distance from the thresholds [m]: max(8 dp, 0.4 d) by default, what the
+    // planner validated (docs/decisions.md); a distance in metres stays when --case-dp changes dp.
+    const double offset = positive_or(k, "gauge_offset", std::max(8.0 * dp, 0.4 * cp.depth));
+    cp.gauge_offset = offset;
+    if (!(2.0 * offset < cp.outlet_x - cp.inlet_x)) {
+      k.fail("gauge_offset",
              "expected WG_in and WG_out inside the fluid: twice the offset under outlet_x - inlet_x");
     }
     cp.dt = positive(k, "dt");
@@ -539,7 +394,7 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       // A gauge closer to a threshold than 2 h (4 dp) misses fluid in its kernel and reads low
       // (-0.24 m at the inlet threshold itself in a run): by default the stretch between WG_in
       // and WG_out.
-      const double dp = c.geometry.dp, inside = cp.gauge_offset_dp * dp;
+      const double dp = c.geometry.dp, inside = cp.gauge_offset;
       w.x_begin = t.number_or("x_begin", cp.inlet_x + inside);
       w.x_end = t.number_or("x_end", cp.outlet_x - inside);
       if (!(w.x_begin >= cp.inlet_x + 4.0 * dp - 1e-9 && w.x_end <= cp.outlet_x - 4.0 * dp + 1e-9 &&

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sph_client/case/case_physics.hpp"
 #include "sph_client/case/coupled_boundaries.hpp"
 #include "sph_client/case/floating_bodies.hpp"
 #include "sph_client/case/geometry.hpp"
@@ -36,6 +37,7 @@ struct OutputSpec {
 
 struct CaseSpec {
   std::string name;
+  std::string preset;              ///< the physics preset (case_physics.hpp)
   GeometrySpec2 geometry;
   SolverConfig<2> solver;
   double t_end = 0.0;              ///< [s]
@@ -49,9 +51,6 @@ struct CaseSpec {
   bool stop_on_lost = false;       ///< stop the run when a particle leaves or goes bad
   CouplingSpec coupling;           ///< "coupling": open boundaries fed by the broker
   std::vector<BodyCase> bodies;    ///< "bodies": rigid bodies (their shapes: geometry.bodies)
-  /// physics.wall_correction = "bodies": the correction on the bodies' particles only, the walls
-  /// keep plain DBC (the coupled flume's bed is stable only that way, docs/validation).
-  bool wall_correction_bodies_only = false;
 };
 
 /// Reads and checks a case; `where` prefixes error paths (e.g. "case"); relative data files (a

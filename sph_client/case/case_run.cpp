@@ -1,5 +1,6 @@
 #include "sph_client/case/case_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cmath>
@@ -136,13 +137,20 @@ void check_coupling_lattice(const CaseSpec& spec, const Geometry2& geo) {
 RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic<bool>* stop) {
   const auto log = logger("sph");
   Geometry2 geo = fill_geometry(spec.geometry);
+  // The wall correction (paper section 3.2) on the floating bodies only: walls and driven bodies
+  // keep plain DBC (no ghost node). docs/decisions.md has the runs behind it. A body's particles
+  // are walls until make_bodies takes them, which keeps their ghost offsets in the body frame.
+  for (std::size_t b = 0; b < spec.bodies.size(); ++b) {
+    if (!spec.bodies[b].motion) continue;
+    for (std::size_t i : geo.body_members[b]) geo.particles.ghost[i].setZero();
+  }
   RigidBodies<2> bodies = make_bodies(spec.bodies, spec.geometry.bodies, geo, spec.geometry.dp,
                                       spec.solver.interaction.eos.rho0, &spec.warnings);
-  if (spec.wall_correction_bodies_only) {  // plain DBC walls: no ghost node
-    for (std::size_t i = 0; i < geo.particles.size(); ++i) {
-      if (geo.particles.kind[i] == ParticleKind::wall) geo.particles.ghost[i].setZero();
-    }
+  for (std::size_t i = 0; i < geo.particles.size(); ++i) {
+    if (geo.particles.kind[i] == ParticleKind::wall) geo.particles.ghost[i].setZero();
   }
+  spec.solver.wall_correction.enabled =
+      std::any_of(spec.bodies.begin(), spec.bodies.end(), [](const BodyCase& b) { return !b.motion; });
   const CouplingSpec& cs = spec.coupling;
   if (cs.enabled) {  // the domain box must hold both buffer zones
     check_coupling_lattice(spec, geo);
@@ -173,6 +181,7 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
               bs.fixed[2] ? ", theta fixed" : "");
   }
   for (const auto& w : spec.warnings) log->warn("{}", w);
+  log->info("physics (preset \"{}\"): {}", spec.preset, resolved_physics(spec.solver).dump());
   const auto& prm = spec.solver.interaction;
   log->info("case {}: {} fluid + {} wall + {} body particles (dropped: {} fluid points near "
             "walls, {} duplicate wall points), dp = {} m, h = {:.5g} m (h/dp = {:.4g}), c0 = "

@@ -46,13 +46,6 @@ CoupledBoundaries::CoupledBoundaries(const CouplingSpec& spec, const SolverConfi
       }()),
       ob_(params_) {
   const double z_top = solver.domain_upper[1];
-  // Bed walls whose ghost node lies in a buffer zone have no fluid to extrapolate from (the
-  // ghost interpolation reads fluid only): they keep plain DBC.
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    if (P.kind[i] != ParticleKind::wall || P.ghost[i].squaredNorm() == 0.0) continue;
-    const double xg = P.pos[i][0] + P.ghost[i][0];
-    if (xg < spec.inlet_x || xg > spec.outlet_x) P.ghost[i].setZero();
-  }
   ob_.add_zone(zone_spec(spec, dp, z_top, true), ZoneValuesSource(still()));
   ob_.add_zone(zone_spec(spec, dp, z_top, false), ZoneValuesSource(still()));
   ob_.fill(P, 0.0);
@@ -67,7 +60,7 @@ CoupledBoundaries::CoupledBoundaries(const CouplingSpec& spec, const SolverConfi
   }
   scene_.inlet = {spec.inlet_x, levels};
   scene_.outlet = {spec.outlet_x, levels};
-  scene_.gauge_x = ob_.gauge_positions(spec.gauge_offset_dp);
+  scene_.gauge_x = ob_.gauge_positions(spec.gauge_offset);
   for (double x : spec.gauges_x) scene_.gauge_x.push_back(x);
   scene_.absorption = spec.absorption;
   if (spec.two_way) {

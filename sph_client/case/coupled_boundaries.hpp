@@ -29,7 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "protocol/messages.hpp"
-#include "sph_client/coupling_client.hpp"
+#include "client/coupling_client.hpp"
 #include "sph_client/sph/gauges.hpp"
 #include "sph_client/sph/open_boundary.hpp"
 #include "sph_client/sph/solver.hpp"
@@ -50,7 +50,7 @@ struct CouplingSpec {
   double inlet_x = 0.0;        ///< inlet threshold x [m] (buffer at smaller x)
   double outlet_x = 0.0;       ///< outlet threshold x [m] (buffer at larger x)
   int layers = 8;              ///< n_l buffer layers per zone (paper: 8)
-  double gauge_offset_dp = 8;  ///< WG_in / WG_out distance from the thresholds, in dp
+  double gauge_offset = 0.0;  ///< WG_in / WG_out distance from the thresholds [m]
   double dt = 0.0;             ///< coupling step dt_c [s]
   std::vector<double> gauges_x;  ///< more gauges sent to the broker (checked there too) [m]
   nlohmann::json source;       ///< wave-source spec; null: the broker's default

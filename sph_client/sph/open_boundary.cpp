@@ -351,9 +351,9 @@ OpenBoundaryStep OpenBoundaries<D>::apply(Particles<D>& P, double t) {
 }
 
 template <int D>
-std::vector<double> OpenBoundaries<D>::gauge_positions(double offset_dp) const {
+std::vector<double> OpenBoundaries<D>::gauge_positions(double offset) const {
   std::vector<double> x;
-  for (const auto& z : zones_) x.push_back(z.x_into_fluid(offset_dp * prm_.dp));
+  for (const auto& z : zones_) x.push_back(z.x_into_fluid(offset));
   return x;
 }
 

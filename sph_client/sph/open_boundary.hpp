@@ -16,7 +16,7 @@
 //       solver.step();
 //       solver.edit_particles([&](Particles<2>& P, double t) {
 //         return ob.apply(P, t).layout_changed; });         // after every step
-//     eta = measure_eta(solver.particles(), ob.gauge_positions(), ...);  // WG_in, WG_out
+//     eta = measure_eta(solver.particles(), ob.gauge_positions(offset), ...);  // WG_in, WG_out
 //
 // apply(P, t), after each integration step, in this order (DualSPHysics' InOutComputeStep):
 //   1. conversion, per particle (d = depth into a zone, W = its width, buffer_zone.hpp):
@@ -192,9 +192,9 @@ class OpenBoundaries {
   /// The zone surface of step 2 [m] from the fluid in P at time t [s].
   double zone_surface(const Particles<D>& P, std::size_t k, double t, bool& fallback) const;
 
-  /// Wave-gauge positions [m]: offset_dp dp inside the fluid from every zone's threshold, in
-  /// zone order (WG_in = x_threshold_in + 8 dp, WG_out = x_threshold_out - 8 dp).
-  std::vector<double> gauge_positions(double offset_dp = 8.0) const;
+  /// Wave-gauge positions [m]: offset [m] inside the fluid from every zone's threshold, in zone
+  /// order (WG_in = x_threshold_in + offset, WG_out = x_threshold_out - offset).
+  std::vector<double> gauge_positions(double offset) const;
 
  private:
   // Step 6 for every buffer particle; zone_idx[i] is i's zone (zone_count() for others).

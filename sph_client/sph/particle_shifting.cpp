@@ -15,9 +15,6 @@ void validate(const ShiftingParams& p) {
   if (!(p.coefficient >= 0.0 && std::isfinite(p.coefficient))) {
     throw InputError("shifting.coefficient: expected a number >= 0 (0: off)");
   }
-  if (!(p.free_surface_threshold >= 0.0 && std::isfinite(p.free_surface_threshold))) {
-    throw InputError("shifting.free_surface_threshold: expected a number >= 0 (0: the default)");
-  }
 }
 
 template <int D>
@@ -47,7 +44,7 @@ ShiftingStats shifting_displacements(const Particles<D>& P, const std::vector<Ve
   ShiftingStats stats;
   if (!params.enabled()) return stats;
   assert(grad_c.size() == n && div_r.size() == n);
-  const double threshold = params.threshold<D>();
+  const double threshold = ShiftingParams::threshold<D>();
   const double factor = -params.coefficient * h * dt;
   for (std::size_t a = 0; a < n; ++a) {
     if (P.kind[a] != ParticleKind::fluid) continue;

@@ -9,31 +9,16 @@
 //   delta r_a = -A h |v_a| dt grad C_a       when div r_a >= threshold (else 0: free surface)
 //
 // with V_b = m_b / rho_b, A = coefficient (DualSPHysics' ShiftCoef = -A, its default -2) and
-// the threshold as DualSPHysics' ShiftTFS, by default 1.95 in 2-D (see below; DualSPHysics
-// suggests 1.5) and DualSPHysics' 2.75 in 3-D (not measured here). Velocity and density are
-// left as they are (as DualSPHysics does).
+// the free-surface threshold of DualSPHysics' ShiftTFS. Velocity and density are left as they are
+// (as DualSPHysics does). Only fluid particles are shifted; the sums come from the last rate
+// evaluation of the step (solver.hpp).
 //
-// Why the coupled flume needs it (docs/validation/open_boundaries.md): with the continuity
-// density, a uniform field of pressure exerts no force on the particles whatever their spacing
-// (sum_b nabla_a W_ab = 0 for any symmetric neighbourhood), so the spacing is free to drift from
-// what the density says. Particles entering through the open boundaries, and the Wendland
-// kernel's vanishing force as r -> 0, let close pairs form (0.06 dp apart after 30 periods at
-// dp = 0.04 m) and the fluid pack closer (mean nearest-neighbour distance 1.00 -> 0.82 dp, 6 %
-// more particles per dp^2) without a pressure response, and the fluid count grew (+4 % in 30
-// periods at dp = 0.04 m). Shifting removes the close pairs; the number density then follows
-// the density, and an excess of particles shows up as a higher surface, which the active
-// absorption drains.
-//
-// The free-surface rule keeps surface particles from being pushed out of the water (their
-// kernel support is cut by the surface, so grad C points into the water); DualSPHysics' basic
-// shifting does the same. On a lattice with h = 2 dp the top row has div r = 1.18, the second
-// 1.63, the third 1.94, the interior 2 (1.97-2.03 in a running flume). With 1.5 the second row is
-// shifted and pulled up out of the denser interior: the coupled flume lost 5 % of its fluid in
-// 12 s at dp = 0.04 m; with 1.95 the top three rows stay and the count holds.
-//
-// Only fluid particles are shifted. In the solver (solver.hpp) the sums come from the last rate
-// evaluation of the step (for Symplectic at x^{n+1/2}, as DualSPHysics takes them from its
-// corrector's interaction) and the shift is applied to x^{n+1} with v^{n+1} and the step's dt.
+// Why: with the continuity density a uniform pressure exerts no force whatever the spacing, so
+// particles entering through open boundaries let close pairs form and the fluid pack closer
+// without a pressure response; shifting keeps the number density at what the density says.
+// Threshold: on a lattice with h = 2 dp the top three rows have div r = 1.18, 1.63, 1.94 and the
+// interior 2; 1.95 leaves the top three rows alone (DualSPHysics' 1.5 shifts the second row up
+// out of the water: docs/decisions.md). 3-D: DualSPHysics' 2.75.
 
 #include <cstddef>
 #include <vector>
@@ -46,15 +31,11 @@ namespace wavebroker::sph {
 
 struct ShiftingParams {
   double coefficient = 0.0;  ///< A >= 0 [-]; 0 switches shifting off (DualSPHysics: 2)
-  /// div r below this marks a free-surface particle, which is not shifted [-]; 0: the dimension's
-  /// default (1.95 in 2-D, 2.75 in 3-D).
-  double free_surface_threshold = 0.0;
 
   bool enabled() const { return coefficient > 0.0; }
-  /// The threshold in use for dimension D.
+  /// div r below this marks a free-surface particle, which is not shifted [-].
   template <int D>
-  double threshold() const {
-    if (free_surface_threshold > 0.0) return free_surface_threshold;
+  static constexpr double threshold() {
     return D == 2 ? 1.95 : 2.75;
   }
 };
@@ -66,8 +47,7 @@ struct ShiftingStats {
   double max_shift = 0.0;        ///< largest |delta r| [m]
 };
 
-/// Throws InputError (naming the field) when coefficient < 0 or the threshold is negative or
-/// not finite.
+/// Throws InputError (naming the field) when the coefficient is negative or not finite.
 void validate(const ShiftingParams& params);
 
 /// grad C and div r of every particle (the header's sums, every neighbour within 2h, any kind),

@@ -173,13 +173,12 @@ void Solver<D>::after_step() {
     shifting_totals_.max_shift = std::max(shifting_totals_.max_shift, s.max_shift);
   }
   for (const DampingZone& z : config_.damping) z.apply(P_, last_dt_);
-  if (config_.clamp_wall_density) {
-    const double rho0 = config_.interaction.eos.rho0;
-    for (std::size_t i = 0; i < P_.size(); ++i) {
-      // Walls and bodies only: buffer particles get their density from the open boundaries.
-      const bool wall = P_.kind[i] == ParticleKind::wall || P_.kind[i] == ParticleKind::body;
-      if (wall && P_.rho[i] < rho0) P_.rho[i] = rho0;
-    }
+  // Wall and body densities floored at rho0 (DualSPHysics' ComputeVelrhoBound: a wall must not
+  // pull fluid in); buffer particles get their density from the open boundaries.
+  const double rho0 = config_.interaction.eos.rho0;
+  for (std::size_t i = 0; i < P_.size(); ++i) {
+    const bool wall = P_.kind[i] == ParticleKind::wall || P_.kind[i] == ParticleKind::body;
+    if (wall && P_.rho[i] < rho0) P_.rho[i] = rho0;
   }
   if (config_.exclude_out_of_domain) exclude_lost_fluid();
   health_ = check_health();

@@ -80,7 +80,6 @@ struct SolverConfig {
   Vec<D> domain_lower = Vec<D>::Zero();  ///< the domain box [m]: cell-list grid and health check;
   Vec<D> domain_upper = Vec<D>::Zero();  ///< must contain every particle at the start
   std::size_t reorder_every = 100;   ///< steps between reorderings into cell order, 0 = never
-  bool clamp_wall_density = true;    ///< rho_wall >= rho0 after every step (DualSPHysics)
   double max_density_deviation = 0.5;  ///< |rho/rho0 - 1| above this counts as bad_density [-]
   bool exclude_out_of_domain = true;   ///< remove (and count) fluid that leaves the domain box
   /// Wall pressure correction (paper section 3.2, mDBC); off by default (plain DBC).

@@ -8,11 +8,14 @@
 
 namespace wavebroker::sph {
 
+namespace {
+
+// The corrected density of boundary particle b [kg/m^3] (has_wall_correction(P, b)); method: how
+// it was obtained; clamped: raised to rho0.
 template <int D>
 double corrected_wall_density(const Particles<D>& P, const CellList<D>& cells,
                               const GhostInterpolator<D>& gi, const InteractionParams<D>& prm,
-                              const WallCorrectionParams& wc, std::size_t b, GhostMethod& method,
-                              bool& clamped) {
+                              std::size_t b, GhostMethod& method, bool& clamped) {
   assert(has_wall_correction(P, b));
   const TaitEos& eos = prm.eos;
   const Vec<D>& x_b = P.pos[b];
@@ -26,17 +29,16 @@ double corrected_wall_density(const Particles<D>& P, const CellList<D>& cells,
       break;
     case GhostMethod::shepard:
       // Hydrostatic density difference between ghost and wall: drho = dp / c0^2 (eq. 8 at rho0).
-      rho_b = s.value() +
-              (wc.hydrostatic_shift
-                   ? eos.rho0 * prm.gravity.dot(x_b - x_g) / (eos.c0 * eos.c0)
-                   : 0.0);
+      rho_b = s.value() + eos.rho0 * prm.gravity.dot(x_b - x_g) / (eos.c0 * eos.c0);
       break;
     case GhostMethod::none:
       break;
   }
-  clamped = wc.clamp_to_rho0 && rho_b < eos.rho0;
+  clamped = rho_b < eos.rho0;
   return clamped ? eos.rho0 : rho_b;
 }
+
+}  // namespace
 
 template <int D>
 WallCorrectionStats correct_wall_densities(Particles<D>& P, const CellList<D>& cells,
@@ -56,7 +58,7 @@ WallCorrectionStats correct_wall_densities(Particles<D>& P, const CellList<D>& c
     if (!has_wall_correction(P, i)) continue;
     GhostMethod method = GhostMethod::none;
     bool was_clamped = false;
-    P.rho[i] = corrected_wall_density(P, cells, gi, prm, wc, i, method, was_clamped);
+    P.rho[i] = corrected_wall_density(P, cells, gi, prm, i, method, was_clamped);
     first_order += method == GhostMethod::first_order ? 1 : 0;
     shepard += method == GhostMethod::shepard ? 1 : 0;
     none += method == GhostMethod::none ? 1 : 0;
@@ -78,16 +80,6 @@ void zero_corrected_density_rates(const Particles<D>& P, std::vector<double>& dr
   }
 }
 
-template double corrected_wall_density<2>(const Particles<2>&, const CellList<2>&,
-                                          const GhostInterpolator<2>&,
-                                          const InteractionParams<2>&,
-                                          const WallCorrectionParams&, std::size_t,
-                                          GhostMethod&, bool&);
-template double corrected_wall_density<3>(const Particles<3>&, const CellList<3>&,
-                                          const GhostInterpolator<3>&,
-                                          const InteractionParams<3>&,
-                                          const WallCorrectionParams&, std::size_t,
-                                          GhostMethod&, bool&);
 template WallCorrectionStats correct_wall_densities<2>(Particles<2>&, const CellList<2>&,
                                                        const InteractionParams<2>&,
                                                        const WallCorrectionParams&);

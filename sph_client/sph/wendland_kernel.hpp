@@ -73,6 +73,18 @@ struct WendlandKernel {
     return -5.0 * alpha() * s * s * s / (h * h);
   }
 
+  /// F(r) as the pair loop evaluates it, for 0 <= r < 2h (the loop has checked the range):
+  /// F0 (1 - r/(2h))^3 with F0 = F(0) = -5 alpha_D / h^2.
+  struct GradFactor {
+    double F0 = 0.0;      ///< [1/m^(D+2)]
+    double inv_2h = 0.0;  ///< 1 / (2h) [1/m]
+    double operator()(double r) const {
+      const double s = 1.0 - r * inv_2h;
+      return F0 * (s * s * s);
+    }
+  };
+  GradFactor grad_factor_in_support() const { return {grad_factor(0.0), 1.0 / support()}; }
+
   /// grad W = (dW/dr) r_ij / r [1/m^(D+1)], with r = |r_ij| [m] passed in because the
   /// neighbour loop has it already. Zero vector for r_ij = 0.
   Vec<D> grad(const Vec<D>& rij, double r) const {

@@ -18,7 +18,7 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
-#include "sph_client/coupling_client.hpp"
+#include "client/coupling_client.hpp"
 #include "support/frames.hpp"
 
 extern char** environ;
@@ -239,7 +239,7 @@ double rms_error(const std::string& csv, const std::string& name, double t0, dou
 // The coupled SPH flume end to end (the open-boundary issue): the real SPH solver with an inlet
 // and an outlet fed by the broker's default wave (Stokes 5th, H = 0.1 m, T = 1.2 s, d = 0.4 m,
 // 2-period ramp) with active absorption, a 2 m domain (one wavelength) at a coarse dp = 0.025 m
-// (H/dp = 4), 5 s, with the example's physics (alpha = 0.005, plain DBC bed). The gauges must
+// (H/dp = 4), 5 s, with the default physics. The gauges must
 // follow the target wave once it has arrived.
 TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
   start_broker();
@@ -247,9 +247,6 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
   {
     std::ofstream f(case_path);
     f << R"({"name": "flume_e2e", "dp": 0.025,
-      "physics": {"coefsound": 20, "viscosity_alpha": 0.005, "visco_bound_factor": 0,
-                  "delta_sph_form": "fourtakas", "wall_correction": false,
-                  "shifting": 2, "shifting_free_surface": 1.95},
       "time": {"t_end": 5.0},
       "geometry": {"fluid": [{"shape": "box", "lower": [0, 0], "upper": [2, 0.4]}],
                    "walls": [{"shape": "line", "points": [[-0.4, 0], [2.4, 0]], "layers": 4}]},
@@ -273,12 +270,9 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
     EXPECT_NE(line.find("lost 0, left the domain 0"), std::string::npos) << line;
   }
   EXPECT_EQ(balances, 4u) << text;  // t = 1.2, 2.4, 3.6, 4.8 s
-  // Tolerances: measured 0.098 H at WG_in, 0.061 H at x = 1 m, 0.071 H at WG_out with shifting
-  // and fluid-buffer pairs as fluid-fluid ones (the example's physics; before 2026-12-22, with
-  // those pairs as fluid-boundary ones, 0.108, 0.062, 0.061; without shifting 0.108, 0.055,
-  // 0.065; with alpha = 0.01 and the bed's wall
-  // correction 0.102, 0.063, 0.065; the run is deterministic: the solver is bit-identical across
-  // thread counts); about twice that.
+  // Tolerances: measured 0.098 H at WG_in, 0.061 H at x = 1 m, 0.071 H at WG_out with the default
+  // physics (the run is deterministic: the solver is bit-identical across thread counts); about
+  // twice that.
   constexpr double kH = 0.1, TOL_IN = 0.2, TOL_MID = 0.15;
   int n_in = 0, n_mid = 0, n_out = 0;
   const std::string csv = (out / "gauges.csv").string();

@@ -8,7 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "sph_client/coupling_client.hpp"
+#include "client/coupling_client.hpp"
 #include "server/embedded_broker.hpp"
 #include "support/frames.hpp"
 #include "support/raw_socket.hpp"

@@ -1,7 +1,7 @@
 // Particle interaction of the SPH core (sph_client/sph/interaction.hpp): momentum (paper eq. 5),
 // artificial viscosity (eq. 6), continuity (eq. 7) and delta-SPH (eq. 9) on particle lattices,
 // against analytic fields, exact invariants (still water, rigid translation, momentum), a
-// brute-force O(N^2) oracle, the gather form particle_rates (compute_rates evaluates each pair
+// brute-force O(N^2) oracle written from the paper's equations (compute_rates evaluates each pair
 // once and adds it to both particles) and across OpenMP thread counts; the fast evaluations
 // (WholePower, HydrostaticSeries) against std::pow.
 //
@@ -106,52 +106,57 @@ Rates<D> rates_of(const Particles<D>& P, const InteractionParams<D>& prm) {
   return r;
 }
 
-// Brute-force oracle: every pair (a, b), written from the rules in interaction.hpp with the
-// equation structs but without the cell list.
+// Brute-force oracle: every pair (a, b) within 2h, written out from the paper's eqs. (5)-(7) and
+// (9) and the rules of interaction.hpp, without the cell list and without the product's equation
+// functions (only the kernel, tested on its own in test_kernel_eos.cpp).
 template <int D>
 Rates<D> brute_force(const Particles<D>& P, const InteractionParams<D>& prm) {
   const WendlandKernel<D> W{prm.h};
+  const TaitEos& eos = prm.eos;
+  const double h = prm.h, c0 = eos.c0, eta2 = 0.01 * h * h;
   const std::size_t n = P.size();
   Rates<D> out;
   out.resize(n);
-  const double eta2 = prm.viscosity.eta2(prm.h);
   for (std::size_t a = 0; a < n; ++a) {
-    const bool fa = P.kind[a] == ParticleKind::fluid;
+    const bool fa = P.kind[a] == ParticleKind::fluid, body_a = P.kind[a] == ParticleKind::body;
     double ddt = 0.0;
     bool near_wall = false;
     for (std::size_t b = 0; b < n; ++b) {
       if (b == a) continue;
       const Vec<D> rab = P.pos[a] - P.pos[b];
-      if (!(rab.squaredNorm() < 4.0 * prm.h * prm.h)) continue;
+      const double r2 = rab.squaredNorm();
+      if (!(r2 < 4.0 * h * h)) continue;
       const bool fb = P.kind[b] == ParticleKind::fluid;
-      if (!fa && !fb) continue;
-      // a buffer neighbour (inlet, outlet) counts as fluid for a fluid particle
-      const bool fb_like = fb || is_buffer(P.kind[b]);
-      const double r = rab.norm();
-      const Vec<D> g = W.grad(rab, r);
+      if (!fa && !fb) continue;  // boundary-boundary
+      const bool fluid_pair = fa && (fb || is_buffer(P.kind[b]));  // a buffer counts as fluid
+      const double r = std::sqrt(r2), F = W.grad_factor(r);
       const Vec<D> vab = P.vel[a] - P.vel[b];
-      out.max_visc = std::max(out.max_visc,
-                              std::abs(vab.dot(rab)) / (rab.squaredNorm() + eta2));
-      out.drho[a] += P.mass[b] * vab.dot(g);
+      const double vr = vab.dot(rab);
+      out.max_visc = std::max(out.max_visc, std::abs(vr) / (r2 + eta2));
+      out.drho[a] += P.mass[b] * F * vr;  // eq. (7)
+      if (!fa && !body_a) continue;
+      const double alpha = prm.viscosity.alpha * (fluid_pair ? 1.0 : prm.visco_bound_factor);
+      const double mu = h * vr / (r2 + eta2);
+      const double Pi = vr < 0.0 ? -alpha * c0 * mu / (0.5 * (P.rho[a] + P.rho[b])) : 0.0;  // (6)
+      const double bracket = P.p[a] / (P.rho[a] * P.rho[a]) + P.p[b] / (P.rho[b] * P.rho[b]) + Pi;
+      out.acc[a] -= P.mass[b] * bracket * F * rab;  // eq. (5)
       if (!fa) continue;
-      MonaghanViscosity visc = prm.viscosity;
-      if (!fb_like) visc.alpha *= prm.visco_bound_factor;
-      const double Pi =
-          visc.Pi(vab.dot(rab), rab.squaredNorm(), prm.h, prm.eos.c0, 0.5 * (P.rho[a] + P.rho[b]));
-      out.acc[a] -= P.mass[b] *
-                    (P.p[a] / (P.rho[a] * P.rho[a]) + P.p[b] / (P.rho[b] * P.rho[b]) + Pi) * g;
-      if (!fb_like) {
+      if (!fluid_pair) {
         near_wall = true;
         continue;
       }
-      const double psi = prm.delta_sph.psi(P.rho[a], P.rho[b], prm.eos, prm.gravity.dot(rab));
-      ddt += 2.0 * prm.delta_sph.delta * prm.h * prm.eos.c0 * psi *
-             (-rab.dot(g) / rab.squaredNorm()) * P.mass[b] / P.rho[b];
+      double psi = P.rho[b] - P.rho[a];  // eq. (9), Molteni-Colagrossi
+      if (prm.delta_sph.form == DeltaSph::Form::fourtakas) {
+        psi -= eos.rho0 * (std::pow(1.0 - eos.rho0 * prm.gravity.dot(rab) / eos.B(),
+                                    1.0 / eos.gamma) - 1.0);
+      }
+      ddt += 2.0 * prm.delta_sph.delta * h * c0 * psi * (-F) * P.mass[b] / P.rho[b];
     }
     if (fa) {
       out.acc[a] += prm.gravity;
-      if (!near_wall || prm.delta_sph.near_boundary == DeltaSph::NearBoundary::skip_pairs)
-        out.drho[a] += ddt;
+      if (!near_wall) out.drho[a] += ddt;
+    } else if (!body_a) {
+      out.acc[a] = Vec<D>::Zero();
     }
   }
   return out;
@@ -165,31 +170,38 @@ std::size_t idx(int i, int k, int nz) { return static_cast<std::size_t>(i * nz +
 
 TEST(InteractionEquations, ViscosityOnlyForApproachingPairs) {
   const MonaghanViscosity visc{0.01, 0.01};
-  const double h = kH, c = 30.0, rho = 1000.0;
+  const double h = kH, c0 = 30.0, rho = 1000.0;
   const double r2 = kDp * kDp;
+  const double coef = visc.coefficient(1.0, h, c0);
+  EXPECT_DOUBLE_EQ(coef, -2.0 * 0.01 * h * c0);
+  EXPECT_DOUBLE_EQ(visc.coefficient(0.5, h, c0), 0.5 * coef);  // visco_bound_factor
   // v_ab . r_ab = -0.1 m/s * 0.01 m: Pi = -alpha c h vr / ((r^2 + 0.01 h^2) rho), by hand
   // 0.01 * 30 * 0.02 * 1e-3 / ((1e-4 + 4e-6) * 1000) = 5.769230769e-5 m^5/(kg s^2).
-  EXPECT_NEAR(visc.Pi(-1e-3, r2, h, c, rho), 6e-6 / 1.04e-1, 1e-18);
-  EXPECT_GT(visc.Pi(-1e-3, r2, h, c, rho), 0.0);
-  EXPECT_EQ(visc.Pi(+1e-3, r2, h, c, rho), 0.0);  // receding
-  EXPECT_EQ(visc.Pi(0.0, r2, h, c, rho), 0.0);    // sliding past
+  const auto Pi = [&](double vr) {
+    return MonaghanViscosity::Pi(coef, MonaghanViscosity::rate(vr, r2, visc.eta2(h)), 2.0 * rho);
+  };
+  EXPECT_NEAR(Pi(-1e-3), 6e-6 / 1.04e-1, 1e-18);
+  EXPECT_GT(Pi(-1e-3), 0.0);
+  EXPECT_EQ(Pi(+1e-3), 0.0);  // receding
+  EXPECT_EQ(Pi(0.0), 0.0);    // sliding past
   EXPECT_DOUBLE_EQ(visc.eta2(h), 0.01 * h * h);
 }
 
 TEST(InteractionEquations, DeltaSphIsDiffusiveAndFourtakasRemovesHydrostatics) {
   const TaitEos eos = eos_for_depth(0.3);
   const WendlandKernel<2> W{kH};
-  DeltaSph ddt;
+  const DeltaSph ddt;
   // Denser neighbour: the diffusive term raises rho_a (F < 0, psi > 0).
   const double F = W.grad_factor(kDp);
   ASSERT_LT(F, 0.0);
-  EXPECT_GT(ddt.pair(kH, eos.c0, ddt.psi(1000.0, 1001.0, eos, 0.0), F, kDp * kDp), 0.0);
+  const double weight = ddt.coefficient(kH, eos.c0) * (-F);
+  EXPECT_DOUBLE_EQ(ddt.coefficient(kH, eos.c0), 2.0 * 0.1 * kH * eos.c0);
+  EXPECT_GT(DeltaSph::pair(weight, 1001.0 - 1000.0, kDp * kDp), 0.0);
   // Fourtakas: a neighbour b one dp below a surface particle a (rho_a = rho0) with exactly the
-  // hydrostatic density difference gives psi = 0 up to round-off.
-  ddt.form = DeltaSph::Form::fourtakas;
+  // hydrostatic density difference: rho_b - rho_a equals rho_ba^H up to round-off.
   const Vec<2> g(0.0, -kG), r_ab(0.0, kDp);
   const double rho_b = hydrostatic_density(eos, kG, kDp);
-  EXPECT_NEAR(ddt.psi(kRho0, rho_b, eos, g.dot(r_ab)), 0.0, 1e-12);
+  EXPECT_NEAR(rho_b - kRho0 - DeltaSph::hydrostatic_difference(eos, g.dot(r_ab)), 0.0, 1e-12);
   EXPECT_GT(rho_b - kRho0, 1e-3);  // the difference Molteni-Colagrossi would diffuse
 }
 
@@ -392,21 +404,15 @@ void check_momentum_conservation(Particles<D> P, unsigned seed, double* rel_out)
   auto prm = params<D>(0.2, false);
   prm.viscosity.alpha = 0.1;  // a larger alpha so the viscous pair terms are not negligible
   update_pressure(P, prm.eos);
-  double rel = 0.0;
-  for (auto speed : {InteractionParams<D>::ViscositySoundSpeed::reference_c0,
-                     InteractionParams<D>::ViscositySoundSpeed::pair_mean}) {
-    prm.visc_sound_speed = speed;
-    const Rates<D> r = rates_of(P, prm);
-    Vec<D> sum = Vec<D>::Zero();
-    double scale = 0.0;
-    for (std::size_t a = 0; a < P.size(); ++a) {
-      sum += P.mass[a] * r.acc[a];
-      scale += P.mass[a] * r.acc[a].norm();
-    }
-    ASSERT_GT(scale, 0.0);
-    rel = std::max(rel, sum.norm() / scale);
+  const Rates<D> r = rates_of(P, prm);
+  Vec<D> sum = Vec<D>::Zero();
+  double scale = 0.0;
+  for (std::size_t a = 0; a < P.size(); ++a) {
+    sum += P.mass[a] * r.acc[a];
+    scale += P.mass[a] * r.acc[a].norm();
   }
-  *rel_out = rel;
+  ASSERT_GT(scale, 0.0);
+  *rel_out = sum.norm() / scale;
 }
 
 TEST(Interaction, MomentumIsConservedPairwise) {
@@ -645,7 +651,6 @@ TEST(Interaction, FluidBufferPairsAreFluidFluidPairs) {
   auto prm = params<2>(0.2, true);
   prm.visco_bound_factor = 0.0;
   prm.delta_sph.form = DeltaSph::Form::fourtakas;
-  prm.delta_sph.near_boundary = DeltaSph::NearBoundary::off_for_particle;
   update_pressure(P, prm.eos);
   update_pressure(fluid, prm.eos);
   const Rates<2> r = rates_of(P, prm), f = rates_of(fluid, prm);
@@ -687,37 +692,60 @@ TEST(Interaction, FluidBufferPairsAreFluidFluidPairs) {
   EXPECT_GT(drho_wall, 1e-2 * drho_scale);
 }
 
+// compute_rates against the oracle (to summation order) in every variant: ViscoBoundFactor,
+// delta-SPH form and on/off, and the three evaluations of the Fourtakas term (series K = 8, 16,
+// std::pow), with walls, a moving wall strip, buffer particles and body particles.
+template <int D>
+void expect_matches_oracle(const Particles<D>& P0, InteractionParams<D> prm, const char* what) {
+  Particles<D> P = P0;
+  update_pressure(P, prm.eos);
+  int variant = 0;
+  for (double vbf : {1.0, 0.0, 0.5})
+    for (auto form : {DeltaSph::Form::molteni_colagrossi, DeltaSph::Form::fourtakas})
+      for (double delta : {0.1, 0.0}) {
+        prm.visco_bound_factor = vbf;
+        prm.delta_sph.form = form;
+        prm.delta_sph.delta = delta;
+        const Rates<D> r = rates_of(P, prm);
+        const Rates<D> o = brute_force(P, prm);
+        double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0;
+        for (std::size_t a = 0; a < P.size(); ++a) {
+          acc_err = std::max(acc_err, (r.acc[a] - o.acc[a]).norm());
+          drho_err = std::max(drho_err, std::abs(r.drho[a] - o.drho[a]));
+          acc_scale = std::max(acc_scale, o.acc[a].norm());
+          drho_scale = std::max(drho_scale, std::abs(o.drho[a]));
+        }
+        EXPECT_LT(acc_err, 1e-12 * acc_scale) << what << " variant " << variant;  // summation order
+        EXPECT_LT(drho_err, 1e-12 * drho_scale) << what << " variant " << variant;
+        EXPECT_DOUBLE_EQ(r.max_visc, o.max_visc) << what;
+        EXPECT_GT(r.max_visc, 0.0);
+        ++variant;
+      }
+}
+
 TEST(Interaction, MatchesBruteForceOracle) {
   Particles<2> P = wall_case(11);
   mark_buffers(P);
+  for (std::size_t a = 0; a < P.size(); ++a) {  // part of the bed is a (moving) body
+    if (P.kind[a] == ParticleKind::wall && P.pos[a][0] > 14.5 * kDp) P.kind[a] = ParticleKind::body;
+  }
+  for (double c0 : {0.0, 10.0, 5.0}) {  // Fourtakas series K = 8, K = 16, std::pow fallback
+    auto prm = params<2>(0.2, true);
+    if (c0 > 0.0) prm.eos.c0 = c0;
+    const HydrostaticSeries hs(prm.eos, kG * 2.0 * prm.h);
+    std::printf("oracle, 2-D, c0 = %.1f m/s: Fourtakas series order %d\n", prm.eos.c0,
+                hs.order());
+    expect_matches_oracle(P, prm, "2-D");
+  }
+  // The near-boundary rule of eq. (9) matters: a fluid particle next to the wall has no
+  // delta-SPH term, one in the interior has.
   auto prm = params<2>(0.2, true);
-  prm.visco_bound_factor = 0.5;
   update_pressure(P, prm.eos);
-  for (auto nb : {DeltaSph::NearBoundary::off_for_particle, DeltaSph::NearBoundary::skip_pairs})
-    for (auto form : {DeltaSph::Form::molteni_colagrossi, DeltaSph::Form::fourtakas}) {
-      prm.delta_sph.near_boundary = nb;
-      prm.delta_sph.form = form;
-      const Rates<2> r = rates_of(P, prm);
-      const Rates<2> o = brute_force(P, prm);
-      double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0;
-      for (std::size_t a = 0; a < P.size(); ++a) {
-        acc_err = std::max(acc_err, (r.acc[a] - o.acc[a]).norm());
-        drho_err = std::max(drho_err, std::abs(r.drho[a] - o.drho[a]));
-        acc_scale = std::max(acc_scale, o.acc[a].norm());
-        drho_scale = std::max(drho_scale, std::abs(o.drho[a]));
-      }
-      EXPECT_LT(acc_err, 1e-12 * acc_scale);  // summation order only
-      EXPECT_LT(drho_err, 1e-12 * drho_scale);
-      EXPECT_DOUBLE_EQ(r.max_visc, o.max_visc);
-      EXPECT_GT(r.max_visc, 0.0);
-    }
-  // The near-boundary rule matters: some fluid particle next to the wall changes.
-  prm.delta_sph.form = DeltaSph::Form::molteni_colagrossi;
-  prm.delta_sph.near_boundary = DeltaSph::NearBoundary::off_for_particle;
-  const Rates<2> off = rates_of(P, prm);
-  prm.delta_sph.near_boundary = DeltaSph::NearBoundary::skip_pairs;
-  const Rates<2> skip = rates_of(P, prm);
-  EXPECT_NE(off.drho[idx(10, 6, 20)], skip.drho[idx(10, 6, 20)]);
+  const Rates<2> with = rates_of(P, prm);
+  prm.delta_sph.delta = 0.0;
+  const Rates<2> without = rates_of(P, prm);
+  EXPECT_EQ(with.drho[idx(10, 5, 20)], without.drho[idx(10, 5, 20)]);  // one row above the bed
+  EXPECT_NE(with.drho[idx(10, 12, 20)], without.drho[idx(10, 12, 20)]);
 }
 
 TEST(Interaction, MatchesBruteForceOracleIn3D) {
@@ -727,102 +755,17 @@ TEST(Interaction, MatchesBruteForceOracleIn3D) {
   std::uniform_real_distribution<double> uv(-0.2, 0.2), ur(0.0, 8.0);
   for (std::size_t a = 0; a < P.size(); ++a) {
     P.rho[a] = kRho0 + ur(rng);
-    if (P.pos[a][2] < 1.5 * kDp) {
+    if (P.pos[a][2] < 1.5 * kDp || P.pos[a][0] < 0.5 * kDp) {
       P.kind[a] = ParticleKind::wall;
     } else {
       P.vel[a] = Vec<3>(uv(rng), uv(rng), uv(rng));
     }
   }
-  auto prm = params<3>(0.2, true);
-  prm.delta_sph.form = DeltaSph::Form::fourtakas;
-  update_pressure(P, prm.eos);
-  const Rates<3> r = rates_of(P, prm);
-  const Rates<3> o = brute_force(P, prm);
-  double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0;
+  expect_matches_oracle(P, params<3>(0.2, true), "3-D");
+  const Rates<3> r = rates_of(P, params<3>(0.2, true));
   for (std::size_t a = 0; a < P.size(); ++a) {
-    acc_err = std::max(acc_err, (r.acc[a] - o.acc[a]).norm());
-    drho_err = std::max(drho_err, std::abs(r.drho[a] - o.drho[a]));
-    acc_scale = std::max(acc_scale, o.acc[a].norm());
-    drho_scale = std::max(drho_scale, std::abs(o.drho[a]));
-    if (P.kind[a] == ParticleKind::wall) {
-      EXPECT_EQ(r.acc[a], Vec<3>::Zero());
-    }
+    if (P.kind[a] == ParticleKind::wall) EXPECT_EQ(r.acc[a], Vec<3>::Zero());
   }
-  EXPECT_LT(acc_err, 1e-12 * acc_scale);
-  EXPECT_LT(drho_err, 1e-12 * drho_scale);
-  EXPECT_DOUBLE_EQ(r.max_visc, o.max_visc);
-}
-
-// The symmetric pair loop of compute_rates against the gather form particle_rates (the reference
-// written term by term with the equation structs) in every variant: sound speed, ViscoBoundFactor,
-// delta-SPH form and near-boundary rule, and the three evaluations of the Fourtakas term.
-template <int D>
-void expect_symmetric_matches_gather(const Particles<D>& P0, InteractionParams<D> prm,
-                                     const char* what) {
-  using Speed = typename InteractionParams<D>::ViscositySoundSpeed;
-  Particles<D> P = P0;
-  update_pressure(P, prm.eos);
-  const CellList<D> cells = cells_for(P, prm.h);
-  int variants = 0;
-  for (auto speed : {Speed::reference_c0, Speed::pair_mean})
-    for (double vbf : {1.0, 0.0, 0.5})
-      for (auto form : {DeltaSph::Form::molteni_colagrossi, DeltaSph::Form::fourtakas})
-        for (auto nb :
-             {DeltaSph::NearBoundary::off_for_particle, DeltaSph::NearBoundary::skip_pairs})
-          for (double delta : {0.1, 0.0}) {
-            prm.visc_sound_speed = speed;
-            prm.visco_bound_factor = vbf;
-            prm.delta_sph.form = form;
-            prm.delta_sph.near_boundary = nb;
-            prm.delta_sph.delta = delta;
-            Rates<D> r;
-            compute_rates(P, cells, prm, r);
-            double acc_err = 0.0, drho_err = 0.0, acc_scale = 0.0, drho_scale = 0.0, mv = 0.0;
-            for (std::size_t a = 0; a < P.size(); ++a) {
-              const ParticleRates<D> g = particle_rates(P, cells, prm, a);
-              acc_err = std::max(acc_err, (r.acc[a] - g.acc).norm());
-              drho_err = std::max(drho_err, std::abs(r.drho[a] - g.drho));
-              acc_scale = std::max(acc_scale, g.acc.norm());
-              drho_scale = std::max(drho_scale, std::abs(g.drho));
-              mv = std::max(mv, g.max_visc);
-              if (P.kind[a] != ParticleKind::fluid && P.kind[a] != ParticleKind::body) {
-                EXPECT_EQ(r.acc[a], Vec<D>::Zero());
-              }
-            }
-            EXPECT_LT(acc_err, 1e-12 * acc_scale) << what << " variant " << variants;
-            EXPECT_LT(drho_err, 1e-12 * drho_scale) << what << " variant " << variants;
-            EXPECT_EQ(r.max_visc, mv) << what;  // the same |v_ab . r_ab| / (r^2 + eta^2) values
-            ++variants;
-          }
-}
-
-TEST(Interaction, SymmetricPairLoopMatchesTheGatherForm) {
-  Particles<2> P = wall_case(15);
-  mark_buffers(P);
-  for (std::size_t a = 0; a < P.size(); ++a) {  // part of the bed is a (moving) body
-    if (P.kind[a] == ParticleKind::wall && P.pos[a][0] > 14.5 * kDp) P.kind[a] = ParticleKind::body;
-  }
-  for (double c0 : {0.0, 10.0, 5.0}) {  // Fourtakas series K = 8, K = 16, std::pow fallback
-    auto prm = params<2>(0.2, true);
-    if (c0 > 0.0) prm.eos.c0 = c0;
-    const HydrostaticSeries hs(prm.eos, kG * 2.0 * prm.h);
-    std::printf("symmetric vs gather, 2-D, c0 = %.1f m/s: Fourtakas series order %d\n",
-                prm.eos.c0, hs.order());
-    expect_symmetric_matches_gather(P, prm, "2-D");
-  }
-  Particles<3> P3 = lattice3(8);
-  perturb(P3, 0.25, 16);
-  std::mt19937 rng(17);
-  std::uniform_real_distribution<double> uv(-0.2, 0.2), ur(0.0, 8.0);
-  for (std::size_t a = 0; a < P3.size(); ++a) {
-    P3.rho[a] = kRho0 + ur(rng);
-    if (P3.pos[a][2] < 1.5 * kDp || P3.pos[a][0] < 0.5 * kDp) {
-      P3.kind[a] = ParticleKind::wall;
-    } else {
-      P3.vel[a] = Vec<3>(uv(rng), uv(rng), uv(rng));
-    }
-  }
-  expect_symmetric_matches_gather(P3, params<3>(0.2, true), "3-D");
 }
 
 TEST(Interaction, WorkspaceIsReusedWithoutAllocating) {
@@ -851,26 +794,22 @@ TEST(Interaction, BitIdenticalWithOneTwoAndThreeThreads) {
 #ifndef _OPENMP
   GTEST_SKIP() << "built without OpenMP";
 #else
-  using Speed = InteractionParams<2>::ViscositySoundSpeed;
   Particles<2> P = wall_case(12);
   auto prm = params<2>(0.2, true);
   prm.delta_sph.form = DeltaSph::Form::fourtakas;
   update_pressure(P, prm.eos);
   const int saved = omp_get_max_threads();
   const std::size_t saved_min = min_parallel_particles().exchange(0);  // a small case, threaded
-  for (auto speed : {Speed::reference_c0, Speed::pair_mean}) {
-    prm.visc_sound_speed = speed;
-    omp_set_num_threads(1);
-    const Rates<2> one = rates_of(P, prm);
-    for (int threads : {2, 3}) {
-      omp_set_num_threads(threads);
-      const Rates<2> many = rates_of(P, prm);
-      for (std::size_t a = 0; a < P.size(); ++a) {
-        EXPECT_EQ(one.acc[a], many.acc[a]) << a;
-        EXPECT_EQ(one.drho[a], many.drho[a]) << a;
-      }
-      EXPECT_EQ(one.max_visc, many.max_visc);
+  omp_set_num_threads(1);
+  const Rates<2> one = rates_of(P, prm);
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    const Rates<2> many = rates_of(P, prm);
+    for (std::size_t a = 0; a < P.size(); ++a) {
+      EXPECT_EQ(one.acc[a], many.acc[a]) << a;
+      EXPECT_EQ(one.drho[a], many.drho[a]) << a;
     }
+    EXPECT_EQ(one.max_visc, many.max_visc);
   }
   omp_set_num_threads(saved);
   min_parallel_particles() = saved_min;

@@ -427,7 +427,7 @@ RunResult run_channel(double U, double t_end) {
   }
   r.u_mean = mu / m;
   const std::vector<double> eta =
-      measure_eta(Q, ob.gauge_positions(), ob.params(), 0.0, ch.z_top);
+      measure_eta(Q, ob.gauge_positions(8.0 * ob.params().dp), ob.params(), 0.0, ch.z_top);
   r.eta_in = eta[0];
   r.eta_out = eta[1];
   for (std::size_t k = 0; k < 2; ++k) {

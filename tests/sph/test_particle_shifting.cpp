@@ -59,7 +59,7 @@ std::size_t nearest(const Particles<2>& P, const Vec<2>& x) {
 TEST(ParticleShifting, EvenLatticeInteriorIsNotShifted) {
   const Particles<2> P = block(20, 20, Vec<2>(0.3, 0.0));
   std::vector<Vec<2>> shift;
-  displacements(P, 1e-4, ShiftingParams{2.0, 0.0}, shift);
+  displacements(P, 1e-4, ShiftingParams{2.0}, shift);
   const std::size_t c = nearest(P, Vec<2>(10.5 * kDp, 10.5 * kDp));  // 10 dp from every edge
   // The lattice's grad C vanishes by symmetry: round-off only (|grad C| ~ 1/h = 50 1/m).
   EXPECT_LT(shift[c].norm(), 1e-18);
@@ -72,7 +72,7 @@ TEST(ParticleShifting, DisplacementIsTheWrittenOutSum) {
   P.rho[a] = 1003.0;
   const double dt = 1e-4, A = 2.0;
   std::vector<Vec<2>> shift;
-  const ShiftingStats s = displacements(P, dt, ShiftingParams{A, 0.0}, shift);
+  const ShiftingStats s = displacements(P, dt, ShiftingParams{A}, shift);
 
   const WendlandKernel<2> W{kH};
   Vec<2> grad_c = Vec<2>::Zero();
@@ -127,21 +127,21 @@ TEST(ParticleShifting, PairLoopSumsEqualTheGatheredOnes) {
 
 TEST(ParticleShifting, FreeSurfaceRowsAndOtherKindsStay) {
   // The top row of a lattice has div r = 1.18, the second 1.63, the third 1.94 (2 inside, h = 2
-  // dp in 2-D; computed from the Wendland kernel on the lattice): threshold 1.5 leaves the top row
-  // alone, 1.95 the top three rows.
+  // dp in 2-D; computed from the Wendland kernel on the lattice): the threshold 1.95 leaves the
+  // top three rows alone.
   Particles<2> P = block(20, 20, Vec<2>(0.3, 0.0));
   P.add(Vec<2>(0.1, -0.5 * kDp), Vec<2>(0.3, 0.0), kRho, kMass, ParticleKind::wall);
   const std::size_t top = nearest(P, Vec<2>(0.1, 19.5 * kDp));
   const std::size_t second = nearest(P, Vec<2>(0.1, 18.5 * kDp));
   const std::size_t third = nearest(P, Vec<2>(0.1, 17.5 * kDp));
+  const std::size_t fourth = nearest(P, Vec<2>(0.1, 16.5 * kDp));
   std::vector<Vec<2>> shift;
-  displacements(P, 1e-4, ShiftingParams{2.0, 1.5}, shift);  // DualSPHysics' 2-D threshold
+  const ShiftingStats s = displacements(P, 1e-4, ShiftingParams{2.0}, shift);
   EXPECT_EQ(shift[top], Vec<2>::Zero());
-  EXPECT_GT(shift[second][1], 0.0);  // pulled up, out of the denser interior
-  EXPECT_EQ(shift.back(), Vec<2>::Zero());  // the wall particle
-  const ShiftingStats s = displacements(P, 1e-4, ShiftingParams{2.0, 0.0}, shift);  // 1.95
   EXPECT_EQ(shift[second], Vec<2>::Zero());
   EXPECT_EQ(shift[third], Vec<2>::Zero());
+  EXPECT_NE(shift[fourth], Vec<2>::Zero());  // full support below: shifted
+  EXPECT_EQ(shift.back(), Vec<2>::Zero());   // the wall particle
   // 20 columns, 3 rows near the surface, plus the bottom rows and side columns of the block,
   // whose support is cut as well: far more than the top row's 20.
   EXPECT_GE(s.free_surface, 60u);
@@ -151,7 +151,7 @@ TEST(ParticleShifting, ParticlesAtRestAreNotShifted) {
   Particles<2> P = block(12, 12, Vec<2>::Zero());
   P.pos[nearest(P, Vec<2>(0.06, 0.06))] += Vec<2>(0.4 * kDp, 0.0);
   std::vector<Vec<2>> shift;
-  displacements(P, 1e-4, ShiftingParams{2.0, 0.0}, shift);
+  displacements(P, 1e-4, ShiftingParams{2.0}, shift);
   for (const Vec<2>& d : shift) EXPECT_EQ(d, Vec<2>::Zero());
 }
 
@@ -168,7 +168,7 @@ TEST(ParticleShifting, RepeatedStepsPullAClosePairApart) {
     std::vector<Vec<2>> grad_c;
     std::vector<double> div_r;
     concentration_gradients(P, cells_of(P), kH, grad_c, div_r);
-    apply_shifting(P, grad_c, div_r, kH, 1e-4, ShiftingParams{2.0, 0.0});
+    apply_shifting(P, grad_c, div_r, kH, 1e-4, ShiftingParams{2.0});
   }
   const double d1 = (P.pos[a] - P.pos[b]).norm();
   EXPECT_LT(d0, 0.56 * kDp);
@@ -176,12 +176,11 @@ TEST(ParticleShifting, RepeatedStepsPullAClosePairApart) {
 }
 
 TEST(ParticleShifting, RefusesBadParameters) {
-  EXPECT_THROW(validate(ShiftingParams{-1.0, 0.0}), InputError);
-  EXPECT_THROW(validate(ShiftingParams{2.0, -0.5}), InputError);
-  EXPECT_THROW(validate(ShiftingParams{std::nan(""), 0.0}), InputError);
-  EXPECT_NO_THROW(validate(ShiftingParams{0.0, 0.0}));
-  EXPECT_EQ(ShiftingParams{}.threshold<2>(), 1.95);
-  EXPECT_EQ(ShiftingParams{}.threshold<3>(), 2.75);
+  EXPECT_THROW(validate(ShiftingParams{-1.0}), InputError);
+  EXPECT_THROW(validate(ShiftingParams{std::nan("")}), InputError);
+  EXPECT_NO_THROW(validate(ShiftingParams{0.0}));
+  EXPECT_EQ(ShiftingParams::threshold<2>(), 1.95);
+  EXPECT_EQ(ShiftingParams::threshold<3>(), 2.75);
   EXPECT_FALSE(ShiftingParams{}.enabled());
 }
 

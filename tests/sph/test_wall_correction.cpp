@@ -265,19 +265,14 @@ TEST(WallCorrection, CountsEachPath) {
   EXPECT_EQ(P.rho[nf + 2], kRho0);
   EXPECT_EQ(P.rho[nf + 3], 1111.0);
 
-  // Without the shift the Shepard value is just rho_g; with the clamp (default) a light wall is
-  // raised to rho0 and counted, without it it keeps the fluid's value.
+  // A light wall is raised to rho0 and counted: a light line makes the Shepard value, shift
+  // included, fall below rho0.
   P = before;
-  for (std::size_t j = nf - 21; j < nf; ++j) P.rho[j] = 900.0;  // a light line: Shepard < rho0
-  wc.hydrostatic_shift = false;
-  wc.clamp_to_rho0 = true;
+  for (std::size_t j = nf - 21; j < nf; ++j) P.rho[j] = 900.0;
   const WallCorrectionStats st2 = correct_wall_densities(P, cells, prm, wc);
   EXPECT_EQ(st2.shepard, 1u);
   EXPECT_EQ(st2.clamped, 1u);
   EXPECT_EQ(P.rho[nf + 1], kRho0);
-  wc.clamp_to_rho0 = false;
-  EXPECT_EQ(correct_wall_densities(P, cells, prm, wc).clamped, 0u);
-  EXPECT_NEAR(P.rho[nf + 1], 900.0, 1e-9);
 
   // The rates of corrected walls are dropped, the others kept.
   std::vector<double> drho(P.size(), 1.0);

@@ -34,23 +34,93 @@ std::string error_of(const nlohmann::json& j) {
   return "(no error)";
 }
 
-TEST(CaseFile, DefaultsAreThePapersAndDualSPHysicsChoices) {
+// The defaults are the validated method (case_physics.hpp, docs/decisions.md); the paper's
+// Table 2 is the preset "paper"; a key given explicitly wins over either.
+TEST(CaseFile, DefaultsAreTheValidatedMethodAndThePaperIsAPreset) {
   const CaseSpec c = read_case(minimal());
   const auto& prm = c.solver.interaction;
+  EXPECT_EQ(c.preset, "default");
   EXPECT_DOUBLE_EQ(prm.h, 0.04);  // h = 2 dp (paper table 2)
   EXPECT_DOUBLE_EQ(c.h_over_dp, 2.0);
   EXPECT_DOUBLE_EQ(prm.eos.rho0, 1000.0);
   EXPECT_DOUBLE_EQ(prm.eos.gamma, 7.0);
   EXPECT_DOUBLE_EQ(c.h_swl, 0.5);  // the fluid regions' height
   EXPECT_NEAR(prm.eos.c0, 20.0 * std::sqrt(9.81 * 0.5), 1e-12);  // coefsound 20
-  EXPECT_DOUBLE_EQ(prm.viscosity.alpha, 0.01);
+  EXPECT_DOUBLE_EQ(prm.viscosity.alpha, 0.005);
+  EXPECT_DOUBLE_EQ(prm.visco_bound_factor, 0.0);
   EXPECT_DOUBLE_EQ(prm.delta_sph.delta, 0.1);
+  EXPECT_EQ(prm.delta_sph.form, DeltaSph::Form::fourtakas);
+  EXPECT_DOUBLE_EQ(c.solver.shifting.coefficient, 2.0);
   EXPECT_DOUBLE_EQ(c.solver.time_step.cfl, 0.2);
   EXPECT_EQ(c.solver.scheme, SolverConfig<2>::Scheme::symplectic);
   EXPECT_DOUBLE_EQ(prm.gravity[1], -9.81);
-  EXPECT_FALSE(c.solver.shifting.enabled());  // particle shifting off
   EXPECT_FALSE(c.domain_given);
   EXPECT_TRUE(c.warnings.empty());
+
+  auto j = minimal();
+  j["preset"] = "paper";  // Table 2: Verlet, h = 2 dp, alpha 0.01, delta-SPH 0.1
+  const CaseSpec p = read_case(j);
+  EXPECT_EQ(p.preset, "paper");
+  EXPECT_DOUBLE_EQ(p.solver.interaction.h, 0.04);
+  EXPECT_DOUBLE_EQ(p.solver.interaction.viscosity.alpha, 0.01);
+  EXPECT_DOUBLE_EQ(p.solver.interaction.visco_bound_factor, 1.0);
+  EXPECT_EQ(p.solver.interaction.delta_sph.form, DeltaSph::Form::molteni_colagrossi);
+  EXPECT_DOUBLE_EQ(p.solver.interaction.delta_sph.delta, 0.1);
+  EXPECT_FALSE(p.solver.shifting.enabled());
+  EXPECT_EQ(p.solver.scheme, SolverConfig<2>::Scheme::verlet);
+  j["physics"] = {{"viscosity_alpha", 0.02}};
+  j["time"]["scheme"] = "symplectic";
+  EXPECT_DOUBLE_EQ(read_case(j).solver.interaction.viscosity.alpha, 0.02);
+  EXPECT_EQ(read_case(j).solver.scheme, SolverConfig<2>::Scheme::symplectic);
+  j["preset"] = "dualsphysics";
+  EXPECT_NE(error_of(j).find("case.preset: unknown preset \"dualsphysics\" (expected default or paper)"),
+            std::string::npos)
+      << error_of(j);
+}
+
+// The switches that lost (docs/decisions.md) are gone: a case that still names one is refused
+// with the key's path rather than silently run with something else.
+TEST(CaseFile, RemovedSwitchesAreRefused) {
+  for (const char* key : {"viscosity_sound_speed", "delta_sph_near_boundary", "wall_correction",
+                          "clamp_wall_density", "shifting_free_surface"}) {
+    auto j = minimal();
+    j["physics"] = {{key, true}};
+    EXPECT_NE(error_of(j).find(std::string("case.physics.") + key + ": unknown key"),
+              std::string::npos)
+        << error_of(j);
+  }
+}
+
+// Each example writes only what is particular to its scene: leaving out any physics, time or
+// smoothing key it gives would change the physics it runs (else the key is the default and
+// does not belong in the example).
+TEST(CaseFile, ExamplesCarryOnlyWhatIsParticularToTheirScene) {
+  for (const char* name : {"dambreak_2d", "flume_2d", "floating_box_2d", "full_flume_2d"}) {
+    const std::string path = std::string(WAVEBROKER_ROOT_DIR "/examples/") + name + "/case.json";
+    const nlohmann::json j = load_case_json(path);
+    const nlohmann::json resolved = resolved_physics(read_case(j).solver);
+    int checked = 0;
+    for (const char* section : {"physics", "time", "smoothing"}) {
+      if (!j.contains(section)) continue;
+      for (const auto& [key, value] : j[section].items()) {
+        if (std::string(section) == "time" && key == "t_end") continue;  // required
+        nlohmann::json stripped = j;
+        stripped[section].erase(key);
+        if (stripped[section].empty() && std::string(section) == "smoothing") stripped.erase(section);
+        EXPECT_NE(resolved_physics(read_case(stripped).solver), resolved)
+            << name << ": " << section << "." << key << " is the default";
+        ++checked;
+      }
+    }
+    std::printf("%s: %d scene keys, each one differs from the default\n", name, checked);
+  }
+  // The coupled examples take the default buffer layers and gauge distance.
+  for (const char* name : {"flume_2d", "floating_box_2d"}) {
+    const nlohmann::json j =
+        load_case_json(std::string(WAVEBROKER_ROOT_DIR "/examples/") + name + "/case.json");
+    EXPECT_FALSE(j["coupling"].contains("layers")) << name;
+    EXPECT_FALSE(j["coupling"].contains("gauge_offset")) << name;
+  }
 }
 
 TEST(CaseFile, SmoothingLengthInEveryForm) {
@@ -155,20 +225,15 @@ TEST(CaseFile, FileErrorsGiveThePathAndPosition) {
 
 TEST(CaseFile, ShiftingKeysReadAndTheirMistakesNameTheKey) {
   auto j = minimal();
-  j["physics"] = {{"shifting", 2.0}, {"shifting_free_surface", 1.95}};
-  const CaseSpec c = read_case(j);
-  EXPECT_EQ(c.solver.shifting.coefficient, 2.0);
-  EXPECT_EQ(c.solver.shifting.threshold<2>(), 1.95);
+  j["physics"] = {{"shifting", 0.0}};
+  EXPECT_FALSE(read_case(j).solver.shifting.enabled());
   j["physics"]["shifting"] = -1.0;
   EXPECT_NE(error_of(j).find("case.physics.shifting"), std::string::npos) << error_of(j);
-  j["physics"]["shifting"] = 2.0;
-  j["physics"]["shifting_free_surface"] = "high";
-  EXPECT_NE(error_of(j).find("case.physics.shifting_free_surface"), std::string::npos)
-      << error_of(j);
-  // The coupled flume example shifts (docs/validation/open_boundaries.md).
+  // The coupled flume example shifts: the default.
   const CaseSpec flume = load_case(WAVEBROKER_ROOT_DIR "/examples/flume_2d/case.json");
   EXPECT_EQ(flume.solver.shifting.coefficient, 2.0);
-  EXPECT_NEAR(flume.coupling.gauge_offset_dp, 8.0, 1e-12);  // 0.16 m at its dp = 0.02 m
+  EXPECT_EQ(flume.solver.shifting.threshold<2>(), 1.95);
+  EXPECT_NEAR(flume.coupling.gauge_offset, 0.16, 1e-12);  // max(8 dp, 0.4 d) at dp = 0.02 m
 }
 
 TEST(CaseFile, TheShippedDamBreakCaseReads) {
@@ -248,19 +313,20 @@ TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
       << error_of(j);
 }
 
-TEST(CaseFile, GaugeOffsetInDpOrInMetresWhichADpOverrideKeeps) {
+// WG_in / WG_out: max(8 dp, 0.4 d) from the thresholds by default (the paper's 8 dp, and 0.4 d,
+// the distance the planner validated), or a distance in metres, which a dp override keeps.
+TEST(CaseFile, GaugeOffsetDefaultsAndADistanceInMetresWhichADpOverrideKeeps) {
   nlohmann::json j = minimal();
   j["coupling"] = nlohmann::json::parse(R"({"depth": 0.4, "inlet_x": 0.0, "outlet_x": 1.0, "dt": 0.01})");
-  EXPECT_EQ(read_case(j).coupling.gauge_offset_dp, 8.0);  // the paper's 8 dp
-  j["coupling"]["gauge_offset"] = 0.16;                    // [m]
-  EXPECT_NEAR(read_case(j).coupling.gauge_offset_dp, 8.0, 1e-12);
-  j["dp"] = 0.01;  // what --case-dp does: the offset stays 0.16 m, now 16 dp
-  EXPECT_NEAR(read_case(j).coupling.gauge_offset_dp, 16.0, 1e-12);
-  j["coupling"]["gauge_offset_dp"] = 8;
-  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset: give gauge_offset [m] or gauge_offset_dp"),
-            std::string::npos)
-      << error_of(j);
-  j["coupling"].erase("gauge_offset_dp");
+  EXPECT_NEAR(read_case(j).coupling.gauge_offset, 0.16, 1e-15);  // 0.4 d > 8 dp = 0.16 m
+  j["dp"] = 0.04;  // 8 dp = 0.32 m > 0.4 d (the lattice of this case: 0.5 m is 12.5 dp, fine here)
+  EXPECT_NEAR(read_case(j).coupling.gauge_offset, 0.32, 1e-15);
+  j["dp"] = 0.01;
+  EXPECT_NEAR(read_case(j).coupling.gauge_offset, 0.16, 1e-15);
+  j["coupling"]["gauge_offset"] = 0.3;  // [m], kept for any dp
+  EXPECT_EQ(read_case(j).coupling.gauge_offset, 0.3);
+  j["dp"] = 0.02;
+  EXPECT_EQ(read_case(j).coupling.gauge_offset, 0.3);
   j["coupling"]["gauge_offset"] = -0.1;
   EXPECT_NE(error_of(j).find("case.coupling.gauge_offset"), std::string::npos) << error_of(j);
   j["coupling"]["gauge_offset"] = 0.5;  // WG_in and WG_out would meet in mid-domain
@@ -268,11 +334,8 @@ TEST(CaseFile, GaugeOffsetInDpOrInMetresWhichADpOverrideKeeps) {
             std::string::npos)
       << error_of(j);
   j["coupling"].erase("gauge_offset");
-  j["coupling"]["gauge_offset_dp"] = 30;  // 0.3 m of a 1 m domain: fine
-  EXPECT_EQ(read_case(j).coupling.gauge_offset_dp, 30.0);
-  j["coupling"]["gauge_offset_dp"] = 50;
-  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset_dp: expected WG_in and WG_out inside"),
-            std::string::npos)
+  j["coupling"]["gauge_offset_dp"] = 8;  // removed: one way to say it
+  EXPECT_NE(error_of(j).find("case.coupling.gauge_offset_dp: unknown key"), std::string::npos)
       << error_of(j);
 }
 

@@ -41,12 +41,13 @@ std::size_t column(const std::vector<std::string>& h, const std::string& name) {
 }
 
 // Tank 0.6 m wide; water 0.2 m deep on average with its surface tilted by +-0.05 m (a polygon):
-// it sloshes. dp = 0.025 m, h = 2 dp, Symplectic, alpha = 0.01, Fourtakas delta 0.1, c0 = 15.
+// it sloshes. dp = 0.025 m, h = 2 dp, Symplectic, alpha = 0.01, Fourtakas delta 0.1, c0 = 15, no
+// shifting (shifting moves particles without doing work, so the energy check needs it off).
 TEST(CaseRun, ClosedSloshingTankKeepsItsMassAndOnlyLosesEnergyOverTenSeconds) {
   const auto j = nlohmann::json::parse(R"({
     "name": "sloshing",
     "dp": 0.025,
-    "physics": {"c0": 15, "delta_sph_form": "fourtakas"},
+    "physics": {"c0": 15, "viscosity_alpha": 0.01, "visco_bound_factor": 1, "shifting": 0},
     "time": {"t_end": 10.0},
     "geometry": {
       "fluid": [{"shape": "polygon", "points": [[0, 0], [0.6, 0], [0.6, 0.15], [0, 0.25]]}],

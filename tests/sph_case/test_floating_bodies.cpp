@@ -6,8 +6,9 @@
 //   - a fixed submerged box gets the hydrostatic force rho g V (within 2 %);
 //   - a box released in heave oscillates with a natural period whose added mass lies between
 //     none and the high-frequency limit of a rectangle (see the test).
-// All with the wall correction (mDBC, paper section 3.2) on the body and the tank. Tolerances
-// marked "measured" are what these tests printed, with the margin next to them.
+// All with the default physics (case_physics.hpp): the wall correction (mDBC, paper section 3.2)
+// on the body, plain DBC on the tank. Tolerances marked "measured" are what these tests printed,
+// with the margin next to them.
 
 #include <cmath>
 #include <cstdio>
@@ -77,8 +78,6 @@ nlohmann::json tank_case(double width, double depth, double t_end, const std::st
   char buf[2048];
   std::snprintf(buf, sizeof buf, R"({
     "name": "floating", "dp": %g,
-    "physics": {"coefsound": 20, "viscosity_alpha": 0.01, "delta_sph_form": "fourtakas",
-                "wall_correction": true},
     "time": {"t_end": %g},
     "geometry": {
       "fluid": [{"shape": "box", "lower": [0, 0], "upper": [%g, %g]}],
@@ -116,7 +115,7 @@ TEST(FloatingBodies, HalfDensityBoxSettlesAtItsArchimedesDraftAndStaysLevel) {
               "mm = %+.3f dp), |theta| max %.3f deg\n",
               level, z_centre, draft, draft_expected, 1e3 * (draft - draft_expected),
               (draft - draft_expected) / kDp, theta_max);
-  // Measured: -3.0 mm (-0.15 dp) at dp = 0.02 m (-0.3 mm at dp = 0.01 m), |theta| 0.14 deg.
+  // Measured: -2.3 mm (-0.12 dp) at dp = 0.02 m, |theta| 0.57 deg.
   EXPECT_NEAR(draft, draft_expected, 0.25 * kDp);
   EXPECT_LT(theta_max, 1.0);
   const auto x = body.col("x");
@@ -141,7 +140,7 @@ TEST(FloatingBodies, FixedSubmergedBoxGetsTheHydrostaticForce) {
   const double buoyancy = kRho0 * kG * 0.2 * 0.1;
   std::printf("fixed body: fz = %.3f N/m (rho g V = %.3f, error %+.3f %%), fx = %.2e, my = %.2e\n",
               fz, buoyancy, 100.0 * (fz / buoyancy - 1.0), fx, my);
-  // Measured: +0.18 % (196.54 N/m) over 0.5-1 s.
+  // Measured: +0.013 % (196.23 N/m) over 0.5-1 s.
   EXPECT_NEAR(fz, buoyancy, 0.02 * buoyancy);
   EXPECT_NEAR(fx, 0.0, 0.005 * buoyancy);
   EXPECT_NEAR(my, 0.0, 0.005 * buoyancy * 0.1);
@@ -193,7 +192,7 @@ TEST(FloatingBodies, ReleasedBoxHeavesWithAnAddedMassBetweenNoneAndTheHighFreque
               "(A_inf %.1f kg/m)\n",
               t[ext[0]], t[ext[2]], t[ext[1]], T_d, zeta, T_n,
               2.0 * kPi * std::sqrt(M / k), A, A / (kRho0 * kPi * B * B / 8.0), A_inf);
-  // Measured: T_n = 0.829 s, zeta = 0.265, A = 21.3 kg/m (0.60 rho pi B^2 / 8).
+  // Measured: T_n = 0.826 s, zeta = 0.236, A = 20.9 kg/m (0.59 rho pi B^2 / 8).
   EXPECT_GT(A, 0.0);
   EXPECT_LT(A, A_inf);
   EXPECT_GT(zeta, 0.05) << "a surface-piercing box radiates: strongly damped";

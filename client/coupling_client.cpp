@@ -1,4 +1,4 @@
-#include "sph_client/coupling_client.hpp"
+#include "client/coupling_client.hpp"
 
 #include <arpa/inet.h>
 #include <netdb.h>

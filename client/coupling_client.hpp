@@ -1,5 +1,7 @@
 #pragma once
-// The coupling client an SPH solver links to (ours, or anyone's). Blocking, one connection.
+// The coupling client an SPH solver links to (ours, or anyone's): target wavebroker::client of
+// the installed CMake package (find_package(wavebroker)), protocol only (no HDF5, OpenMP, Eigen
+// or wave sources). Blocking, one connection. The C API over it: client/wavebroker.h.
 //
 // Call order:
 //   CouplingClient c({.port = 50007});
@@ -63,6 +65,8 @@ class CouplingClient {
   /// Orderly end: bye, then wait for the broker's bye.
   void bye(const std::string& reason = "done");
 
+  /// The welcome of connect() (session id, source, the values at t_start).
+  const protocol::Welcome& welcome() const { return welcome_; }
   double time() const { return t_; }
   std::uint64_t next_step() const { return step_; }
   const protocol::Scene& scene() const { return scene_; }
