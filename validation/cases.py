@@ -119,9 +119,11 @@ def case_for_plan(name: str, base: dict, p: dict, periods: int) -> dict:
     return c
 
 
-def _plan_case(name: str, spec: dict, base: str = "examples/flume_2d/case.json", periods: int = 10) -> dict:
+def _plan_case(name: str, spec: dict, base: str = "examples/flume_2d/case.json", periods: int = 10):
+    """(the proposal's case, {"plan.json": the plan}): the page compares the run with the plan."""
     with open(paths.ROOT / base) as f:
-        return case_for_plan(name, json.load(f), plan(spec), periods)
+        p = plan(spec)
+        return case_for_plan(name, json.load(f), p, periods), {"plan.json": p}
 
 
 def _stability_point(name: str, kd: float, steepness: float, depth: float = 0.4) -> dict:
@@ -130,16 +132,16 @@ def _stability_point(name: str, kd: float, steepness: float, depth: float = 0.4)
     stability map."""
     period = wave_theory.period_for_kd(kd, depth)
     height = steepness * wave_theory.h_max(2.0 * math.pi * depth / kd, depth)
-    spec = {"wave": {"H": height, "T": period, "depth": depth}, "accuracy": "screening"}
-    return _plan_case(name, spec)
+    return _plan_case(name, {"wave": {"H": height, "T": period, "depth": depth}, "accuracy": "screening"})
 
 
 BUILDERS = {"standing_wave": standing_wave, "plan": _plan_case, "stability_point": _stability_point}
 
 
-def build(run: RunSpec) -> dict:
+def build(run: RunSpec) -> tuple[dict, dict]:
     """The case file of a run: the example (or builder's case) with flume_length, set and unset
-    applied, named after the run."""
+    applied, named after the run; and the files a builder leaves beside it ({name: JSON})."""
+    files = {}
     if isinstance(run.case, str):
         with open(paths.ROOT / run.case) as f:
             case = json.load(f)
@@ -149,6 +151,8 @@ def build(run: RunSpec) -> dict:
             raise ScenarioError(f"run {run.name}: unknown builder {run.case.get('builder')!r} "
                                 f"(known: {', '.join(BUILDERS)})")
         case = builder(run.name, **run.case.get("args", {}))
+        if isinstance(case, tuple):
+            case, files = case
     case["name"] = run.name
     if run.flume_length is not None:
         flume_length(case, run.flume_length)
@@ -156,7 +160,7 @@ def build(run: RunSpec) -> dict:
         set_path(case, path, value)
     for path in run.unset:
         unset_path(case, path)
-    return case
+    return case, files
 
 
 def with_run_dir(value, run_dir) -> object:

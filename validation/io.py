@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
 import re
 from dataclasses import dataclass, field
@@ -69,14 +70,15 @@ def table_from_rows(header: list[str], rows: list[list[float]]) -> Table:
 
 
 def read_table(path: str | os.PathLike, delimiter: str = ",") -> Table:
-    """A CSV (or other delimited) table with one header line; "nan" cells read as NaN."""
+    """A CSV (or other delimited) table with one header line; "nan" and empty cells read as
+    NaN (`wavebroker sample` leaves a level above the surface empty)."""
     with open(path, newline="") as f:
         rows = [r for r in csv.reader(f, delimiter=delimiter) if r]
     if not rows:
         raise ValueError(f"{path}: empty table")
     header, body = rows[0], rows[1:]
     try:
-        values = [[float(c) for c in r] for r in body]
+        values = [[float(c) if c.strip() else math.nan for c in r] for r in body]
     except ValueError as e:
         raise ValueError(f"{path}: a cell is not a number ({e})") from None
     bad = [i + 2 for i, r in enumerate(values) if len(r) != len(header)]
@@ -244,3 +246,41 @@ def ciemito_piston(data_dir=None) -> Table:
     path = Path(data_dir or paths.data()) / "ciemito_wavemaker2d" / "CaseWavemaker2D_Piston_Movement.dat"
     rows = [[float(c) for c in ln.split()] for ln in path.read_text().splitlines() if ln.strip()]
     return table_from_rows(["t [s]", "x [m]", "factor"], rows)
+
+
+def fnpf_record(path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """An FNPF source's surface record ("record" in its spec): x [m] (n_x), t [s] (n_t) and
+    eta [m] (n_t x n_x)."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        return f["x"][:], f["t"][:], f["eta"][:]
+
+
+_VTK_TYPES = {"Float64": "<f8", "Float32": "<f4", "UInt8": "u1", "Int64": "<i8", "Int32": "<i4", "UInt64": "<u8"}
+
+
+def read_vtu(path) -> tuple[float, dict[str, np.ndarray]]:
+    """Time [s] and point arrays of one of the client's VTK files (raw appended data, each
+    block a UInt64 byte count then the values; multi-component arrays as n x components)."""
+    blob = Path(path).read_bytes()
+    head = blob[:blob.index(b"<AppendedData")].decode()
+    start = blob.index(b"_", blob.index(b"<AppendedData")) + 1
+    out = {}
+    for m in re.finditer(r'<DataArray type="(\w+)" Name="(\w+)"(?: NumberOfComponents="(\d+)")?[^>]*'
+                         r'format="appended" offset="(\d+)"', head):
+        typ, name, nc, off = m.group(1), m.group(2), int(m.group(3) or 1), int(m.group(4))
+        n = int.from_bytes(blob[start + off:start + off + 8], "little")
+        a = np.frombuffer(blob[start + off + 8:start + off + 8 + n], dtype=_VTK_TYPES[typ])
+        out[name] = a.reshape(-1, nc) if nc > 1 else a
+    t = float(re.search(r'Name="TimeValue"[^>]*>([^<]+)<', head).group(1))
+    return t, out
+
+
+def snapshot_near(run_dir, t: float) -> tuple[float, dict[str, np.ndarray]] | None:
+    """The run's particle snapshot (particles_*.vtu) nearest to time t, or None without any."""
+    best = None
+    for p in sorted(Path(run_dir).glob("particles_*.vtu")):
+        snap = read_vtu(p)
+        if best is None or abs(snap[0] - t) < abs(best[0] - t):
+            best = snap
+    return best

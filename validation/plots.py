@@ -18,7 +18,7 @@ def pyplot():
     return plt
 
 
-def _save(fig, path: Path) -> Path:
+def save(fig, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     pyplot().close(fig)
@@ -47,7 +47,7 @@ def gauges(run: Run, path: Path) -> Path:
             ax.set_ylabel(c + (f" [{unit}]" if unit else ""), fontsize=8)
             ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("t [s]")
-    return _save(fig, path)
+    return save(fig, path)
 
 
 def kd_along_x(run: Run, wins, decays, path: Path) -> Path:
@@ -70,7 +70,7 @@ def kd_along_x(run: Run, wins, decays, path: Path) -> Path:
     ax.set_title("Wave height along the domain, per window (dotted: H0 exp(−μx) fit)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    return _save(fig, path)
+    return save(fig, path)
 
 
 def bodies(run_dir: Path, path: Path) -> Path:
@@ -88,7 +88,7 @@ def bodies(run_dir: Path, path: Path) -> Path:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("t [s]")
-    return _save(fig, path)
+    return save(fig, path)
 
 
 def fluid(run: Run, path: Path) -> Path:
@@ -103,4 +103,4 @@ def fluid(run: Run, path: Path) -> Path:
     ax.set_ylabel("count − start [%]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    return _save(fig, path)
+    return save(fig, path)

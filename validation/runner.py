@@ -10,9 +10,9 @@ the solver is deterministic; `force` reruns).
 from __future__ import annotations
 
 import concurrent.futures as cf
-import io
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from validation import cases, paths
+from validation import cases, io, paths
 from validation.scenario import RunSpec, Scenario, ScenarioError
 
 
@@ -99,7 +99,8 @@ def is_current(run_dir: Path, case: dict) -> bool:
 def run(spec: RunSpec, runs_dir, force: bool = False) -> Path:
     """Runs one run (or reuses it, see the module docstring); returns its directory."""
     d = Path(runs_dir).resolve() / spec.name
-    case = cases.with_run_dir(cases.build(spec), d)
+    case, files = cases.build(spec)
+    case = cases.with_run_dir(case, d)
     mode = cases.mode(spec, case)
     if not force and is_current(d, case):
         return d
@@ -108,6 +109,8 @@ def run(spec: RunSpec, runs_dir, force: bool = False) -> Path:
         shutil.rmtree(d)
     d.mkdir(parents=True)
     (d / "case.json").write_text(json.dumps(case, indent=1) + "\n")
+    for name, content in files.items():
+        (d / name).write_text(json.dumps(content, indent=1) + "\n")
     cmd = [str(paths.client_exe()), "--case", str(d / "case.json"), "--out", str(d), "--log-level", "info"]
     broker = None
     if mode == "coupled":
@@ -144,10 +147,10 @@ def run_all(scenario: Scenario, runs_dir, jobs: int | None = None, only=None, fo
 
 def sample(spec: dict, xs, t: str, cache: Path, z=(), depth: float = 0.4):
     """`wavebroker sample` of a source spec at positions xs [m], times "t0:t1:dt" [s] and
-    levels z [m]: (wall seconds, {x: structured array with fields t, eta, u..., w...}), or
-    (wall, None, message) when the broker refuses or fails. The CSV is kept in `cache` (with
-    the command) and reused while the command is the same."""
-    cmd = [str(paths.broker_exe()), "--log-level", "warn", "sample", "--spec", json.dumps(spec),
+    levels z [m]: (wall seconds, {x: io.Table with t, eta, u@z..., w@z...} or None, the
+    broker's last message or warnings). None when the broker refuses or fails. The CSV is kept
+    in `cache` with the command beside it, and reused while the command is the same."""
+    cmd = [str(paths.broker_exe()), "--log-level", "error", "sample", "--spec", json.dumps(spec),
            "--depth", str(depth), "--x", ",".join(f"{x:.6g}" for x in xs), "--t", t]
     if len(z):
         cmd.append("--z=" + ",".join(f"{v:.6g}" for v in z))
@@ -160,10 +163,16 @@ def sample(spec: dict, xs, t: str, cache: Path, z=(), depth: float = 0.4):
         meta.write_text(json.dumps({"cmd": cmd, "rc": p.returncode, "wall": time.monotonic() - start,
                                     "stderr": p.stderr[-4000:]}))
     info = json.loads(meta.read_text())
+    lines = [re.sub(r"^(\[[^]]*\] ){3}", "", ln) for ln in info["stderr"].strip().splitlines()]
     if info["rc"] != 0:
-        last = (info["stderr"].strip().splitlines() or ["error"])[-1]
-        return info["wall"], None, last
-    data = np.genfromtxt(io.StringIO(cache.read_text()), delimiter=",", names=True)
-    if len(xs) == 1 or "x" not in data.dtype.names:
-        return info["wall"], {xs[0]: data}, info["stderr"]
-    return info["wall"], {x: data[np.isclose(data["x"], x)] for x in xs}, info["stderr"]
+        return info["wall"], None, (lines or ["error"])[-1]
+    message = "; ".join(ln for ln in lines if ln.startswith("warning"))
+    table = io.read_table(cache)
+    if "x" not in table:
+        return info["wall"], {xs[0]: table}, message
+    return info["wall"], {x: table.select(np.isclose(table["x"], x)) for x in xs}, message
+
+
+def sampled(cache: Path) -> bool:
+    """True when `sample` has left its CSV at `cache` (for --report-only pages)."""
+    return cache.exists() and cache.with_suffix(".json").exists()
