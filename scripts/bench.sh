@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Builds and runs the benchmarks and rewrites docs/benchmarks.md with the tables they print.
+# Usage: scripts/bench.sh   (run it alone on the machine: the tables are timings)
 set -euo pipefail
+case "${1:-}" in -h|--help) sed -n 2,3p "$0"; exit 0 ;; esac
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 out=docs/benchmarks.md
 {
   echo "# Benchmarks"
   echo
-  echo "Written by \`scripts/bench.sh\` on $(date -u +%Y-%m-%d) ($(nproc) cores, $(uname -m)); numbers from one run."
+  echo "Written by \`scripts/bench.sh\` on $(date -u +%Y-%m-%d) at commit $(/usr/bin/python3 -c 'from validation import paths; print(paths.commit())') ($(nproc) cores, $(uname -m)); numbers from one run."
   echo "Broker and clients run as threads of one process over loopback (same kernel path as two processes)."
   echo
   build/bench/bench_step_latency 20000 2

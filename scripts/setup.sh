@@ -21,6 +21,7 @@ packages=(
   clang libclang-rt-14-dev           # libFuzzer target for the frame decoder
   python3                            # examples/python_client.py (standard library only)
   hdf5-tools                         # h5ls/h5dump to look into records
+  python3-numpy python3-scipy python3-matplotlib python3-h5py python3-pytest  # validation/ (pages, run reports, its tests)
 )
 
 missing=()

@@ -5,3 +5,4 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 cd build
 ctest --output-on-failure -j "$(nproc)" --timeout 300
+(cd .. && python3 -m pytest validation -q)

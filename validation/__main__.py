@@ -2,13 +2,15 @@
 
   list                                  the pages, their runs and how long they take
   report RUN_DIR                        figures + verdict.txt for any sph_client run directory
+  box RUN_DIR [RUN_DIR ...]             floating-box runs against Ren et al. (2015): table + PNG
   run PAGE [--only NAME,...]            a page's runs (kept in RUNS/PAGE/NAME, reused when finished)
   regenerate [PAGE ...] [--report-only] every page (or those named): runs, then docs/results/PAGE.md
 
 Common options: --runs DIR (default build/validation; build/validation-quick with --quick),
 --jobs N (runs at a time; default the scenario's), --quick (every scenario shortened: a smoke
 check, not the claim), --out DIR (pages; default docs/results, RUNS/pages with --quick),
---force (rerun finished runs). The executables: $WAVEBROKER_BUILD (default build/).
+--force (rerun finished runs), --threads N (every run's OpenMP threads; 1 with --quick).
+The executables: $WAVEBROKER_BUILD (default build/).
 """
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ import sys
 from pathlib import Path
 
 from validation import paths, report, runner, scenario
+from validation.box_motion import ShortRun
 from validation.pages import PAGES, common, module
 
 
@@ -26,6 +29,7 @@ def _options(p: argparse.ArgumentParser, pages) -> None:
     p.add_argument("--jobs", type=int, help="runs at a time (default: the scenario's)")
     p.add_argument("--quick", action="store_true", help="shortened scenarios (a smoke check)")
     p.add_argument("--force", action="store_true", help="rerun runs that have finished")
+    p.add_argument("--threads", type=int, help="OpenMP threads of every run (default: each run's own; 1 with --quick)")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -35,6 +39,8 @@ def parser() -> argparse.ArgumentParser:
     sub.add_parser("list", help="the pages and their runs")
     p = sub.add_parser("report", help="figures and a verdict for a run directory")
     p.add_argument("run_dir", type=Path)
+    p = sub.add_parser("box", help="floating-box runs against Ren et al. (2015)'s measured motion")
+    p.add_argument("run_dirs", nargs="+", type=Path)
     p = sub.add_parser("run", help="a page's runs, without writing the page")
     _options(p, 1)
     p.add_argument("--only", help="comma-separated run names")
@@ -49,6 +55,33 @@ def _runs_root(a) -> Path:
     return a.runs or (paths.ROOT / "build" / ("validation-quick" if a.quick else "validation"))
 
 
+def _load(page: str, a) -> scenario.Scenario:
+    """The page's scenario, its runs' threads set by --threads (1 with --quick: a smoke check
+    shares the machine)."""
+    s = scenario.load(page, a.quick)
+    threads = a.threads or (1 if a.quick else None)
+    if threads:
+        for r in s.runs:
+            r.threads = threads
+    return s
+
+
+def cmd_box(run_dirs) -> int:
+    """The paper's box in each run directory against the measurement; the figure goes into the
+    first run directory as box_vs_ren2015.png."""
+    from validation import box_motion, rundata
+    from validation.pages import floating_box
+    rows, results = [], []
+    for d in run_dirs:
+        c = box_motion.compare(d, d.name)
+        results.append(c)
+        rows.append(floating_box.row(d.name, rundata.load(d), c))
+    print("\n".join(common.table(floating_box.HEAD, rows)))
+    floating_box.figure(results, run_dirs[0] / "box_vs_ren2015.png")
+    print(f"figure: {run_dirs[0] / 'box_vs_ren2015.png'}")
+    return 0
+
+
 def cmd_list() -> int:
     for page in PAGES:
         s = scenario.load(page)
@@ -61,7 +94,7 @@ def cmd_list() -> int:
 def cmd_run(a) -> int:
     page = a.pages[0]
     module(page)  # refuses an unknown page
-    s = scenario.load(page, a.quick)
+    s = _load(page, a)
     only = a.only.split(",") if a.only else None
     runner.run_all(s, _runs_root(a) / page, a.jobs, only, a.force)
     return 0
@@ -75,7 +108,7 @@ def cmd_regenerate(a) -> int:
     out = a.out or (root / "pages" if a.quick else common.DEFAULT_OUT)
     out.mkdir(parents=True, exist_ok=True)
     for page in pages:
-        s = scenario.load(page, a.quick)
+        s = _load(page, a)
         ctx = common.Context(s, root / page, out, a.report_only, a.quick)
         if not a.report_only:
             runner.run_all(s, ctx.runs, a.jobs, None, a.force)
@@ -92,10 +125,12 @@ def main(argv=None) -> int:
             return cmd_list()
         if a.command == "report":
             return report.main(a.run_dir)
+        if a.command == "box":
+            return cmd_box(a.run_dirs)
         if a.command == "run":
             return cmd_run(a)
         return cmd_regenerate(a)
-    except (scenario.ScenarioError, runner.RunError, FileNotFoundError) as e:
+    except (scenario.ScenarioError, runner.RunError, FileNotFoundError, ShortRun) as e:
         print(f"validation: {e}", file=sys.stderr)
         return 2
 

@@ -6,7 +6,7 @@
 #                u, w, omega_deg_s, fx, fz, my (the fluid's force and moment), every 0.01 s
 #   gauges.csv   eta at WG_in, WG_out and x = 0.9, 3.0, 4.0, 5.5 m, with the broker's target
 #   broker.h5    the broker's record; diagnostics.csv, run.h5, particles.pvd (docs/case_files.md)
-# Compare with the measurement: scripts/floating_box_validation.py DIR
+# Compare with the measurement: python3 -m validation box DIR (and python3 -m validation report DIR)
 # Usage: examples/floating_box_2d/run.sh [--dp DP] [--out DIR] [--t-end T] [--source SPEC.json]
 #   --dp       particle spacing [m] (default 0.02; the paper's 0.01 takes about 43 min for 14 s here)
 #   --t-end    simulated time [s] (default 10; the measurement ends at 8.9 s)

@@ -35,9 +35,17 @@ class Context:
         return rundata.load(self.run_dir(name)) if d is not None and d.rc == 0 else None
 
     def state(self, name: str) -> str:
-        """'not run', 'failed (rc N)' or 'ok'."""
+        """'not run', 'ok', or 'failed (rc N: the client's last error line)'."""
         d = self.done(name)
-        return "not run" if d is None else ("ok" if d.rc == 0 else f"failed (rc {d.rc})")
+        if d is None:
+            return "not run"
+        if d.rc == 0:
+            return "ok"
+        log = self.run_dir(name) / "client.log"
+        errors = [ln for ln in (log.read_text(errors="replace").splitlines() if log.exists() else [])
+                  if "[critical]" in ln or "[error]" in ln]
+        why = errors[-1].split("] ", 3)[-1][:200].replace("|", "/") if errors else ""
+        return f"failed (rc {d.rc}{': ' + why if why else ''})"
 
 
 def header(ctx: Context) -> list[str]:

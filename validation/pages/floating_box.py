@@ -30,11 +30,12 @@ def comparisons(ctx: Context) -> list[tuple]:
     return out
 
 
-def row(spec, run, c) -> list[str]:
+def row(name: str, run, c) -> list[str]:
+    """A table row of a run named `name` (its rundata.Run) and its Comparison (or why none)."""
     if isinstance(c, str):
-        return [spec.name, c] + [""] * (len(HEAD) - 2)
+        return [name, c] + [""] * (len(HEAD) - 2)
     wall = run.log.wall
-    return [f"{spec.name} ({c.label})", str(run.log.particles), f"{wall:.0f}" if wall else "–",
+    return [name if c.label == name else f"{name} ({c.label})", str(run.log.particles), f"{wall:.0f}" if wall else "–",
             f"{c.tau:.3f} ({c.corr:.3f})",
             f"{c.amplitude['heave'][0]:.4f} / {c.amplitude['heave'][1]:.4f}", f"{c.rms['heave']:.4f} / {c.max['heave']:.4f}",
             f"{c.amplitude['pitch'][0]:.2f} / {c.amplitude['pitch'][1]:.2f}",
@@ -67,8 +68,8 @@ def figure(results, path) -> None:
 
 def render(ctx: Context) -> list[str]:
     results = comparisons(ctx)
-    lines = header(ctx) + [box_motion.__doc__.strip().replace("\n", " "), ""]
-    lines += table(HEAD, [row(*r) for r in results]) + ["", f"Paper's bars: {targets.BOX_HEAVE_MAX.source}; "
+    lines = header(ctx) + [box_motion.__doc__.split("\n\n", 1)[1].strip().replace("\n", " "), ""]
+    lines += table(HEAD, [row(spec.name, run, c) for spec, run, c in results]) + ["", f"Paper's bars: {targets.BOX_HEAVE_MAX.source}; "
                                                         f"{targets.BOX_PITCH_MAX.source}.", ""] + note_lines(ctx)
     done = [c for _, _, c in results if not isinstance(c, str)]
     if done:

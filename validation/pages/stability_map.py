@@ -86,9 +86,10 @@ def source_point(ctx: Context, src: str, kd: float, steep: float, ref) -> dict:
 
 def source_results(ctx: Context) -> list[dict]:
     s = ctx.scenario.extra
+    grid = s.get("quick_grid", s) if ctx.quick else s  # --quick: a smaller grid of the same sources
     out = []
-    for kd in s["kd"]:
-        for steep in s["steepness"]:
+    for kd in grid["kd"]:
+        for steep in grid["steepness"]:
             T, _, H = point(s, kd, steep)
             cache = ctx.runs / f"kd{kd}_s{steep}_sf.csv"
             if ctx.report_only and not runner.sampled(cache):
