@@ -89,6 +89,15 @@ def last_periods(run: rundata.Run, periods: int, gauges=None) -> windows.Window:
     return windows.window(run, t_last - periods * run.period, t_last + 1e-3, gauges)
 
 
+def missing_line(ctx: Context) -> list[str]:
+    """A line naming the scenario's runs that have not run (empty when all have)."""
+    missing = [r.name for r in ctx.scenario.runs if ctx.done(r.name) is None]
+    if not missing:
+        return []
+    return ["", f"Not run yet (so not in the tables): {', '.join(missing)} "
+                f"(`python3 -m validation run {ctx.scenario.page}`)."]
+
+
 def note_lines(ctx: Context) -> list[str]:
     """One line per run that carries a note: what the run is."""
     return [f"- `{r.name}`: {r.note}" for r in ctx.scenario.runs if r.note]

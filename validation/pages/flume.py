@@ -4,7 +4,7 @@ Per run of validation/scenarios/flume.json (its `measure`): in consecutive windo
 `window_periods` periods from `start` [s], K_D at the `kd_gauges`, K_R from the
 `reflection_gauges` (and the same analysis of the source's own target there: the method's
 floor, K_R = 0 in theory), the RMS eta error at `rms_gauge` over H, the decay rate mu of K_D
-along the kd gauges, the largest |window mean of eta - target| at any kd gauge; then the fluid
+along the `decay_gauges`, the largest |window mean of eta - target| at any kd gauge; then the fluid
 count over t >= 10 s and over the whole run, and the fluid removed for leaving the domain.
 The `speed` run: wall time per simulated second against DualSPHysics' figure."""
 from __future__ import annotations
@@ -13,6 +13,11 @@ from validation import plots, targets, windows
 from validation.pages.common import Context, cell, header, note_lines, table
 
 BALANCE_FROM = 10.0  # [s] the count after the wave has filled the domain (and over the whole run)
+
+
+def decay_gauges(run, m: dict) -> list[str]:
+    """The run's gauges among the scenario's decay gauges (default: the K_D gauges)."""
+    return [g for g in m.get("decay_gauges", m["kd_gauges"]) if g in run.positions]
 
 
 def window_rows(run, m: dict) -> tuple[list[list[str]], dict]:
@@ -26,7 +31,7 @@ def window_rows(run, m: dict) -> tuple[list[list[str]], dict]:
         if refl and all(g in run.positions for g in refl):
             k_r = windows.reflection(run, refl, w.t0, w.t1).k_r
             floor = windows.reflection(run, refl, w.t0, w.t1, what="target").k_r
-        mu = windows.decay(run, w, kd_g).mu
+        mu = windows.decay(run, w, decay_gauges(run, m)).mu
         drift = max(abs(w.drift[g]) for g in kd_g)
         rms = w.rms[m["rms_gauge"]]
         met["K_D"] += all(targets.K_D.holds(v) for v in kd)
@@ -66,10 +71,11 @@ def run_section(ctx: Context, spec) -> list[str]:
               f"K_R {targets.K_R.text} in {met['K_R']}; RMS {targets.RMS_ETA.text} in {met['RMS']}. "
               f"Drift target {targets.DRIFT_DP.text} = {500 * run.dp:g} mm.", ""]
     lines += balance_lines(run)
-    wins = windows.windows(run, m["window_periods"], m["start"], m["kd_gauges"])
-    if wins:
+    if rows:
         fig = ctx.out / f"flume_{spec.name}.png"
-        plots.kd_along_x(run, wins, [windows.decay(run, w, m["kd_gauges"]) for w in wins], fig)
+        dec = decay_gauges(run, m)
+        line = windows.windows(run, m["window_periods"], m["start"], dec)
+        plots.kd_along_x(run, line, [windows.decay(run, w, dec) for w in line], fig)
         lines += ["", f"![K_D along the domain, {spec.name}]({fig.name})"]
     return lines
 
@@ -96,7 +102,7 @@ def render(ctx: Context) -> list[str]:
     lines += ["", f"Windows of {s.runs[0].measure['window_periods']} periods from t = {s.runs[0].measure['start']:g} s; "
               "K_D = mean zero-up-crossing height measured / target (validation/metrics.py); K_R by least squares over "
               f"three gauges (Mansard & Funke 1980), {s.extra.get('reflection_note', '')}; μ fitted to K_D(x) = K0 e^(−μx) "
-              "over the K_D gauges; drift: the window's mean of η − target."]
+              f"over the decay gauges ({s.extra.get('decay_note', 'the K_D gauges')}); drift: the window's mean of η − target."]
     for spec in s.runs:
         if not spec.measure.get("speed_only"):
             lines += run_section(ctx, spec)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from validation import box_motion, metrics, plots, runner
-from validation.pages.common import Context, cell, header, note_lines, table
+from validation.pages.common import Context, cell, header, missing_line, note_lines, table
 
 WINDOW_PERIODS = 4
 
@@ -154,7 +154,7 @@ def render(ctx: Context) -> list[str]:
                            "## Empty flume (10 periods; K_D and errors over the last 4)", ""]
     lines += flume_table([r for r in rs if r["scene"] == "flume"])
     lines += ["", "## Floating box (Ren et al. 2015; errors over the measured window after the heave alignment)", ""]
-    lines += box_table([r for r in rs if r["scene"] == "box"]) + [""] + note_lines(ctx)
+    lines += box_table([r for r in rs if r["scene"] == "box"]) + missing_line(ctx) + [""] + note_lines(ctx)
     if any(r["rc"] == 0 for r in rs):
         chart(rs, ctx.out / "speed_vs_accuracy.png")
         lines += ["", "![Speed against accuracy](speed_vs_accuracy.png)"]

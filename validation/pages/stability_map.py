@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from validation import plots, runner, targets, wave_theory
-from validation.pages.common import Context, header, last_periods, table
+from validation.pages.common import Context, header, last_periods, missing_line, table
 
 COLOUR = {"ok": "C2", "degrades": "C1", "fails": "C3", "refused": "0.6", "no reference": "0.85"}
 
@@ -164,7 +164,7 @@ def render(ctx: Context) -> list[str]:
             for r in results]
     lines = header(ctx) + [__doc__.split("\n\n", 1)[1].strip().replace("\n", " "), "",
                            f"States: {ctx.scenario.extra['states']}.", ""]
-    lines += table(["kd", "H/H_max", "H [m]", "T [s]", "source", "state", "e", "note"], rows, 0)
+    lines += table(["kd", "H/H_max", "H [m]", "T [s]", "source", "state", "e", "note"], rows, 0) + missing_line(ctx)
     if results:
         figure(ctx, results, ctx.out / "stability_map.png")
         lines += ["", "![Stability map](stability_map.png)"]
