@@ -29,7 +29,7 @@ class Check:
 
     def line(self) -> str:
         target = f"target {self.target.text}" if self.target else ""
-        return f"{self.name:<28} {self.figure:<52} {target:<26} {self.status}"
+        return f"{self.name:<28} {self.figure:<56} {target:<34} {self.status}"
 
 
 def _status(target: targets.Target, *values: float) -> str:

@@ -76,9 +76,11 @@ def cell(value, spec: str = ".3f") -> str:
     return format(value, spec)
 
 
-def table(head: list[str], rows: list[list[str]], numeric_from: int = 1) -> list[str]:
-    """A markdown table; columns from `numeric_from` on are right-aligned."""
-    align = ["---" if j < numeric_from else "---:" for j in range(len(head))]
+def table(head: list[str], rows: list[list[str]], numeric_from: int = 1, align: str | None = None) -> list[str]:
+    """A markdown table; columns from `numeric_from` on are right-aligned, or as `align` says
+    ("l" or "r" per column)."""
+    align = align or "l" * numeric_from + "r" * (len(head) - numeric_from)
+    align = ["---:" if a == "r" else "---" for a in align]
     return ["| " + " | ".join(head) + " |", "|" + "|".join(align) + "|"] + \
         ["| " + " | ".join(r) + " |" for r in rows]
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 
-from validation.pages.common import Context, header, last_periods, table
+from validation.pages.common import Context, cell, header, last_periods, table
 
 
 def row(ctx: Context, spec) -> list[str]:
@@ -38,7 +38,7 @@ def row(ctx: Context, spec) -> list[str]:
         verdict = "yes" if met else "NO"
     return cells + [f"{est['particles']} / {run.log.largest_count or run.log.particles}",
                     f"{est['wall_s_per_simulated_second']:.1f} / {done.wall / t_reached:.1f}",
-                    ", ".join(f"{k:.3f}" for k in kds), f"{rms:.3f}", _promise(p), verdict]
+                    ", ".join(cell(k) for k in kds), cell(rms), _promise(p), verdict]
 
 
 def _promise(p: dict) -> str:

@@ -22,6 +22,14 @@ import numpy as np
 from validation import plots, runner, targets, wave_theory
 from validation.pages.common import Context, header, last_periods, missing_line, table
 
+DESCRIPTION = [
+    "- analytic sources (Stokes 3rd and 5th): η(t) at x = 0 over one period (`wavebroker sample`) against the "
+    "stream function (N = 32, the reference): e = RMS(η − η_SF) / H;",
+    "- fnpf: a flume of 10 L (generation 2 L, absorption 3 L, dx = L/40, dt = T/100, 9 levels, smoothing), η at "
+    "x = 4.5 L over periods 10-14 against the stream function after the best time shift within a period, each about "
+    "its own mean level (the model's mean level rings by a few mm between its zones): e as above, and the height ratio;",
+    "- coupled SPH: what `wavebroker plan` proposes at \"screening\" for the point, run for 10 periods; over the last "
+    "4, K_D at the five gauges and the RMS η error at L/2 over H against the broker's own source."]
 COLOUR = {"ok": "C2", "degrades": "C1", "fails": "C3", "refused": "0.6", "no reference": "0.85"}
 
 
@@ -79,7 +87,7 @@ def source_point(ctx: Context, src: str, kd: float, steep: float, ref) -> dict:
     tab = next(iter(got.values()))
     if src == "fnpf":
         e, height = fnpf_error(tab, ref[0], T)
-        return dict(r, state=classify(e / H), e=e / H, note=f"height {height:.3f} of the target; {note}")
+        return dict(r, state=classify(e / H), e=e / H, note="; ".join(filter(None, [f"height {height:.3f} of the target", note])))
     e = float(np.sqrt(np.mean((tab["eta"] - ref[0]["eta"]) ** 2)) / H)
     return dict(r, state=classify(e), e=e, note=note)
 
@@ -126,8 +134,12 @@ def sph_results(ctx: Context) -> list[dict]:
             state = "ok"
         else:
             state = "degrades"
-        note = f"{run.source.get('kind')}, dp {run.dp:.4g} m, {run.log.particles} particles; " \
-               f"K_D {min(kds):.2f}-{max(kds):.2f}; fluid {100 * change:+.1f} %"
+        finite = [k for k in kds if math.isfinite(k)]
+        spread = f"K_D {min(finite):.2f}-{max(finite):.2f}" if finite else "K_D –"
+        if len(finite) < len(kds):
+            spread += f" ({len(kds) - len(finite)} gauge(s) with no whole wave)"
+        note = f"{run.source.get('kind')}, dp {run.dp:.4g} m, {run.log.particles} particles; {spread}; " \
+               f"fluid {100 * change:+.1f} %"
         out.append(dict(r, state=state, e=e, note=note))
     return out
 
@@ -162,9 +174,9 @@ def render(ctx: Context) -> list[str]:
     rows = [[str(r["kd"]), str(r["steep"]), f"{r['H']:.4f}", f"{r['T']:.3f}", r["source"], r["state"],
              "–" if r["e"] is None else f"{r['e']:.4f}", (r.get("note") or "").replace("|", "/")[:160]]
             for r in results]
-    lines = header(ctx) + [__doc__.split("\n\n", 1)[1].strip().replace("\n", " "), "",
-                           f"States: {ctx.scenario.extra['states']}.", ""]
-    lines += table(["kd", "H/H_max", "H [m]", "T [s]", "source", "state", "e", "note"], rows, 0) + missing_line(ctx)
+    lines = header(ctx) + DESCRIPTION + ["", f"States: {ctx.scenario.extra['states']}.", ""]
+    lines += table(["kd", "H/H_max", "H [m]", "T [s]", "source", "state", "e", "note"], rows, align="rrrrllrl")
+    lines += missing_line(ctx)
     if results:
         figure(ctx, results, ctx.out / "stability_map.png")
         lines += ["", "![Stability map](stability_map.png)"]
