@@ -1,5 +1,6 @@
-"""docs/results/two_way.md + two_way_profiles.png: a scene where two-way coupling matters
-(validation/scenarios/two_way.json): the paper's floating box held in surge and pitch, heaving
+"""docs/results/two_way.md + two_way_profiles.png (validation/scenarios/two_way.json).
+
+A scene where two-way coupling matters: the paper's floating box held in surge and pitch, heaving
 against a linear damper (a power take-off) that takes energy out of the wave. One-way, the
 FNPF far field never learns of it; two-way, the wave that leaves the SPH domain goes on in the
 FNPF model; the full SPH flume (piston, damping zone) is the reference.
@@ -14,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from validation import io, metrics, plots
-from validation.pages.common import Context, header, note_lines, table
+from validation.pages.common import Context, cell, header, note_lines, table
 
 
 def height(t, y, window) -> float:
@@ -23,27 +24,27 @@ def height(t, y, window) -> float:
 
 
 def run_cells(ctx: Context, spec) -> list[str]:
-    """Heights at the gauges (SPH and FNPF), heave amplitude and PTO power of one run."""
+    """Heights inside and beyond the SPH domain, heave amplitude and PTO power of one run."""
     window, c = ctx.scenario.extra["window"], ctx.scenario.extra["pto_damping"]
     run = ctx.load(spec.name)
     if run is None:
-        return [spec.name, ctx.state(spec.name)]
-    cells = [spec.name]
+        return [spec.name, ctx.state(spec.name), "", "", ""]
     m = spec.measure
     if "full_gauges" in m:
         t = run.gauges["t"]
-        cells += [f"SPH {x:g} m: {height(t, run.gauges[g], window):.4f}" for g, x in m["full_gauges"].items()]
+        heights = {x: height(t, run.gauges[g], window) for g, x in m["full_gauges"].items()}
+        x0, x1 = ctx.scenario.extra["sph_domain"]
+        inside = {x: h for x, h in heights.items() if x0 <= x <= x1}
+        beyond = ", ".join(f"{x:g} m: {cell(h, '.4f')} (SPH)" for x, h in heights.items() if not x0 <= x <= x1)
     else:
-        for g, x in m["sph_gauges"].items():
-            t, eta, _ = run.series(g)
-            cells.append(f"SPH {x:g} m: {height(t, eta, window):.4f}")
+        inside = {x: height(*run.series(g)[:2], window) for g, x in m["sph_gauges"].items()}
         xs, ts, eta = io.fnpf_record(ctx.run_dir(spec.name) / "fnpf_eta.h5")
-        cells += [f"FNPF {x:g} m: {height(ts, eta[:, int(np.argmin(np.abs(xs - x)))], window):.4f}" for x in m["fnpf_x"]]
+        beyond = ", ".join(f"{x:g} m: {cell(height(ts, eta[:, int(np.argmin(np.abs(xs - x)))], window), '.4f')} (FNPF)"
+                           for x in m["fnpf_x"])
     b = io.body(ctx.run_dir(spec.name))
     sel = (b["t"] >= window[0]) & (b["t"] <= window[1])
-    cells.append(f"heave amplitude {height(b['t'], b['z'], window) / 2:.4f} m, "
-                 f"PTO power {c * np.mean(b['w'][sel] ** 2):.2f} W/m")
-    return cells
+    return [spec.name, ", ".join(f"{x:g} m: {cell(h, '.4f')}" for x, h in inside.items()), beyond,
+            cell(height(b["t"], b["z"], window) / 2, ".4f"), cell(float(c * np.mean(b["w"][sel] ** 2)), ".2f")]
 
 
 def sph_surface(snapshot, dp: float, depth: float):
@@ -93,11 +94,10 @@ def profiles(ctx: Context, path) -> str | None:
 def render(ctx: Context) -> list[str]:
     w = ctx.scenario.extra["window"]
     rows = [run_cells(ctx, r) for r in ctx.scenario.runs]
-    width = max(len(r) for r in rows)
-    rows = [r + [""] * (width - len(r)) for r in rows]
-    lines = header(ctx) + [__doc__.split("\n\n", 1)[0].split(":", 1)[1].strip().replace("\n", " "), "",
+    lines = header(ctx) + [" ".join(__doc__.split("\n\n")[1:]).replace("\n", " "), "",
                            f"Mean zero-up-crossing wave height [m] over t = {w[0]:g}-{w[1]:g} s:", ""]
-    lines += table(["run"] + ["" for _ in range(width - 1)], rows, width) + [""] + note_lines(ctx)
+    lines += table(["run", "in the SPH domain (x: H)", "beyond it (x: H)", "heave amplitude [m]", "PTO power [W/m]"],
+                   rows, align="lllrr") + [""] + note_lines(ctx)
     line = profiles(ctx, ctx.out / "two_way_profiles.png")
     if line:
         lines += ["", line + ".", "", "![Free-surface profiles one-way and two-way](two_way_profiles.png)"]
