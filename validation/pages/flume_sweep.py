@@ -2,11 +2,13 @@
 one setting changed per run (validation/scenarios/flume_sweep.json): buffer layers n_l, gauge
 distance d_WG, absorption off, the paper's viscosity, dp and domain length. Over the last
 `last_periods` periods: K_D at the `kd_gauges` and the RMS eta error at `rms_gauge` over H.
-The figure draws K_D along the domain against n_l and against d_WG (the paper's figures 3, 4)."""
+The figures: K_D along the domain against n_l and against d_WG (the paper's figures 3, 4), and
+speed against accuracy over dp and domain length."""
 from __future__ import annotations
 
 from validation import plots, targets
 from validation.pages.common import Context, cell, header, last_periods, note_lines, table
+from validation.pages.speed_vs_accuracy import pareto
 
 
 def settings(run) -> list[str]:
@@ -61,6 +63,38 @@ def figure(ctx: Context, path) -> bool:
     return drawn
 
 
+def speed_chart(ctx: Context, path) -> bool:
+    """Wall time per simulated second against the RMS error at L/2, for the dp x domain-length
+    runs (and base), each labelled with its K_D spread; the Pareto front dashed. The issue-5
+    chart: three or more dp, two domain lengths. False when none ran."""
+    pts = []
+    for spec in ctx.scenario.runs:
+        run = ctx.load(spec.name)
+        if run is None or not (spec.name.startswith("dp") or spec.name == "base"):
+            continue
+        m = spec.measure
+        w = last_periods(run, m["last_periods"], m["kd_gauges"])
+        kd = [w.k_d[g] for g in m["kd_gauges"]]
+        length = run.case["coupling"]["outlet_x"] - run.case["coupling"].get("inlet_x", 0.0)
+        pts.append((ctx.done(spec.name).wall / float(run.diagnostics["t"][-1]), w.rms[m["rms_gauge"]],
+                    f"dp {run.dp:g}, {length:g} m\nK_D {min(kd):.2f}-{max(kd):.2f}"))
+    if not pts:
+        return False
+    plt = plots.pyplot()
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    for x, y, label in pts:
+        ax.plot(x, y, "o", color="C0")
+        ax.annotate(label, (x, y), fontsize=7, xytext=(4, 4), textcoords="offset points")
+    front = pareto([(x, y) for x, y, _ in pts])
+    ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "--", color="0.5", label="Pareto front")
+    ax.set(xscale="log", xlabel=f"wall time per simulated second [s] (1 thread, {ctx.scenario.jobs} runs at a time)",
+           ylabel="RMS η error at L/2 / H (last 4 periods)", title="Coupled empty flume: speed against accuracy")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    plots.save(fig, path)
+    return True
+
+
 def render(ctx: Context) -> list[str]:
     s = ctx.scenario
     m = s.runs[0].measure
@@ -72,4 +106,6 @@ def render(ctx: Context) -> list[str]:
     lines += table(head, [row(ctx, r) for r in s.runs]) + [""] + note_lines(ctx)
     if figure(ctx, ctx.out / "flume_sweep.png"):
         lines += ["", "![K_D along the domain against n_l and d_WG](flume_sweep.png)"]
+    if speed_chart(ctx, ctx.out / "flume_sweep_speed_accuracy.png"):
+        lines += ["", "![Speed against accuracy over dp and domain length](flume_sweep_speed_accuracy.png)"]
     return lines
