@@ -87,7 +87,9 @@ def speed_section(ctx: Context) -> list[str]:
     if run is None or run.log.wall is None:
         return lines + [ctx.state("speed")]
     per_s = run.log.wall / run.log.t_end
-    rows = [["wavebroker + sph_client, dp 0.01 m, 5 m", str(run.log.particles), str(done.threads),
+    k = run.case["coupling"]
+    label = f"wavebroker + sph_client, dp {run.dp:g} m, {k['outlet_x'] - k.get('inlet_x', 0.0):g} m"
+    rows = [[label, str(run.log.particles), str(done.threads),
              f"{run.log.t_end:.2f}", str(run.log.steps), f"{run.log.wall:.1f}", f"{per_s:.0f}"],
             ["DualSPHysics 5.4, Waves2D inlet flume", ref["particles"], str(ref["threads"]), "0.50", "5,766",
              "174.3", str(ref["wall_per_simulated_second"])]]
