@@ -5,6 +5,7 @@
   box RUN_DIR [RUN_DIR ...]             floating-box runs against Ren et al. (2015): table + PNG
   run PAGE [--only NAME,...]            a page's runs (kept in RUNS/PAGE/NAME, reused when finished)
   regenerate [PAGE ...] [--report-only] every page (or those named): runs, then docs/results/PAGE.md
+             [PAGE --only NAME,...]     (one page, only those runs first; --only '' none)
 
 Common options: --runs DIR (default build/validation; build/validation-quick with --quick),
 --jobs N (runs at a time; default the scenario's), --quick (every scenario shortened: a smoke
@@ -47,6 +48,8 @@ def parser() -> argparse.ArgumentParser:
     p = sub.add_parser("regenerate", help="runs and writes every page (or those named)")
     _options(p, "*")
     p.add_argument("--report-only", action="store_true", help="write the pages from the runs already there")
+    p.add_argument("--only", help="with one PAGE: run only these runs first (comma-separated; '' for none: "
+                                  "a page's own sampling, e.g. the stability map's sources, still runs)")
     p.add_argument("--out", type=Path, help="where the pages go (default docs/results)")
     return ap
 
@@ -95,15 +98,21 @@ def cmd_run(a) -> int:
     page = a.pages[0]
     module(page)  # refuses an unknown page
     s = _load(page, a)
-    only = a.only.split(",") if a.only else None
-    runner.run_all(s, _runs_root(a) / page, a.jobs, only, a.force)
+    runner.run_all(s, _runs_root(a) / page, a.jobs, _only(a), a.force)
     return 0
+
+
+def _only(a) -> list[str] | None:
+    """--only as a list of run names ([] for --only ''), None without it."""
+    return None if a.only is None else [n for n in a.only.split(",") if n]
 
 
 def cmd_regenerate(a) -> int:
     pages = a.pages or PAGES
     for page in pages:
         module(page)
+    if a.only is not None and len(pages) != 1:
+        raise scenario.ScenarioError("--only goes with one PAGE")
     root = _runs_root(a)
     out = a.out or (root / "pages" if a.quick else common.DEFAULT_OUT)
     out.mkdir(parents=True, exist_ok=True)
@@ -111,7 +120,7 @@ def cmd_regenerate(a) -> int:
         s = _load(page, a)
         ctx = common.Context(s, root / page, out, a.report_only, a.quick)
         if not a.report_only:
-            runner.run_all(s, ctx.runs, a.jobs, None, a.force)
+            runner.run_all(s, ctx.runs, a.jobs, _only(a), a.force)
         text = "\n".join(module(page).render(ctx)) + "\n"
         (out / f"{page}.md").write_text(text)
         print(f"wrote {out / (page + '.md')}", flush=True)
