@@ -30,6 +30,7 @@ class Run:
     session: io.BrokerSession | None = None
     source: dict = field(default_factory=dict)
     positions: dict[str, float] = field(default_factory=dict)
+    arrivals: dict[str, float] = field(default_factory=dict)  # the broker's, from broker.log
 
     @property
     def coupled(self) -> bool:
@@ -62,10 +63,12 @@ class Run:
         return 2 * math.pi / wave_theory.wavenumber(self.period, self.depth) if self.period else None
 
     def arrival(self, gauge: str) -> float:
-        """When the source's wave has reached `gauge` [s]: the end of the ramp plus the distance
-        from the inlet at the linear group velocity, plus one period (the broker's rule,
-        server/wave_arrival.hpp)."""
-        ramp = self.source.get("ramp_periods", 2.0) * self.period
+        """When the source's wave has reached `gauge` [s]: as the broker logged it (broker.log),
+        else by the broker's rule for an analytic source (server/wave_arrival.hpp): the end of
+        the ramp plus the distance from the inlet at the linear group velocity, plus one period."""
+        if gauge in self.arrivals:
+            return self.arrivals[gauge]
+        ramp = self.source["ramp"] if "ramp" in self.source else self.source.get("ramp_periods", 2.0) * self.period
         inlet = self.case.get("coupling", {}).get("inlet_x", 0.0)
         dist = max(0.0, self.positions[gauge] - inlet)
         return ramp + dist / wave_theory.group_velocity(self.period, self.depth) + self.period
@@ -79,6 +82,11 @@ class Run:
 
 def _positions_from_log(text: str) -> list[float]:
     m = re.search(r"gauges at \[([^\]]*)\]", text)
+    return [float(v) for v in m.group(1).split(",") if v.strip()] if m else []
+
+
+def _arrivals_from_log(text: str) -> list[float]:
+    m = re.search(r"from the wave's arrival: t = \[([^\]]*)\]", text)
     return [float(v) for v in m.group(1).split(",") if v.strip()] if m else []
 
 
@@ -117,4 +125,6 @@ def load(path) -> Run:
         if not xs and run.case:
             xs = _positions_from_case(run.case)
         run.positions = dict(zip(run.gauge_names, map(float, xs)))
+        if (d / "broker.log").exists():
+            run.arrivals = dict(zip(run.gauge_names, _arrivals_from_log((d / "broker.log").read_text(errors="replace"))))
     return run
