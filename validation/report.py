@@ -133,7 +133,8 @@ def describe(run: rundata.Run, wins, periods: int) -> str:
     src = f"source {run.source.get('kind', '?')}, H = {run.height} m, T = {run.period} s"
     if not wins:
         return f"{head}; {src}; the wave reaches the last gauge at {windows.arrival_all(run):.2f} s"
-    return f"{head}; {src}; {len(wins)} windows of {periods} periods from {wins[0].t0:.1f} s " \
+    n = f"{len(wins)} window" + ("s" if len(wins) > 1 else "")
+    return f"{head}; {src}; {n} of {periods} periods from {wins[0].t0:.1f} s " \
            f"(the wave reaches the last gauge at {windows.arrival_all(run):.2f} s)"
 
 

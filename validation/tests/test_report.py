@@ -82,4 +82,4 @@ def test_the_brokers_logged_arrival_times_are_used(tmp_path):
                                   "the wave's arrival: t = [3.7,8.9,4.5,5.4,6.3] s (ramp, group velocity, one window)\n")
     _, text = report.report(d)
     # WG_out from 8.9 s: the first whole period after it is 9.6 s, and one 4-period window fits
-    assert "1 windows of 4 periods from 9.6 s" in text and "last gauge at 8.90 s" in text
+    assert "1 window of 4 periods from 9.6 s" in text and "last gauge at 8.90 s" in text
