@@ -7,7 +7,7 @@ target (validation/targets.py) and PASS, FAIL or N/A (not measurable in this run
 
 Coupled runs are measured in windows of 4 wave periods (2 when no 4-period window fits) from
 the first whole period after the wave has reached every gauge (rundata.Run.arrival); the fluid
-count over the whole run.
+count over the same span (the whole run when there is no window, and for stand-alone runs).
 """
 from __future__ import annotations
 
@@ -87,15 +87,18 @@ def reflection_check(run: rundata.Run, wins) -> Check:
     return Check("reflection K_R", fig, targets.K_R, _status(targets.K_R, *k_r))
 
 
-def balance_checks(run: rundata.Run) -> list[Check]:
+def balance_checks(run: rundata.Run, t_from: float) -> list[Check]:
+    """The fluid count over t >= t_from (coupled: the measured windows, after the wave front has
+    filled the domain: while it comes in, the count follows its mass; stand-alone: the whole
+    run) and the fluid removed for leaving the domain over the whole run."""
     if run.diagnostics is None:
         return [Check("fluid particle count", "no diagnostics.csv", targets.FLUID_COUNT, NA)]
-    b = windows.balance(run)
-    count = Check("fluid particle count", f"{100 * b.change_min:+.2f} ... {100 * b.change_max:+.2f} % "
-                  f"of the start (end {100 * b.change_end:+.2f} %)", targets.FLUID_COUNT,
+    b, whole = windows.balance(run, t_from), windows.balance(run)
+    span = f"for t >= {t_from:.1f} s" if t_from > 0 else "over the run"
+    count = Check("fluid particle count", f"{100 * b.change_min:+.2f} ... {100 * b.change_max:+.2f} % {span} "
+                  f"(whole run {100 * whole.change_min:+.2f} ... {100 * whole.change_max:+.2f} %)", targets.FLUID_COUNT,
                   _status(targets.FLUID_COUNT, b.change_min, b.change_max))
-    lost = Check("fluid lost from the domain", f"{b.lost} particles", targets.LOST,
-                 _status(targets.LOST, b.lost))
+    lost = Check("fluid lost from the domain", f"{whole.lost} particles", targets.LOST, _status(targets.LOST, whole.lost))
     return [count, lost]
 
 
@@ -114,7 +117,7 @@ def checks(run: rundata.Run) -> tuple[list[Check], list, int]:
     out = []
     if run.coupled:
         out += [kd_check(wins), rms_check(wins), reflection_check(run, wins), drift_check(run, wins)]
-    return out + balance_checks(run), wins, periods
+    return out + balance_checks(run, wins[0].t0 if wins else 0.0), wins, periods
 
 
 def overall(cs: list[Check]) -> str:
