@@ -7,10 +7,11 @@ import pytest
 from validation import cases, paths, scenario
 from validation.pages import PAGES, module
 
-# Switches removed from the product (issue 23 item 2): no scenario may set them.
+# Switches removed from the product (issue 23 item 2): no scenario may set them. And
+# gauge_offset_dp: scenarios give the gauge offset in metres, so that it does not move with dp.
 REMOVED = {"gain", "delay", "start_time", "filter_time", "filter_width", "relax_time", "wall_correction",
-           "viscosity_sound_speed", "delta_sph_near_boundary", "clamp_wall_density", "shifting_free_surface",
-           "gauge_offset_dp"}
+           "viscosity_sound_speed", "delta_sph_near_boundary", "clamp_wall_density", "shifting_free_surface"}
+AVOIDED = {"gauge_offset_dp"}
 # The physics the examples set today become the defaults: a scenario sets only what it measures.
 PHYSICS_MEASURED = {"viscosity_alpha", "shifting"}
 
@@ -70,7 +71,7 @@ def test_overrides_apply_to_their_cases():
 def test_no_removed_switch_and_no_default_physics():
     for page in scenario.pages():
         raw = json.loads((scenario.SCENARIO_DIR / f"{page}.json").read_text())
-        found = REMOVED & set(keys_anywhere(raw))
+        found = (REMOVED | AVOIDED) & set(keys_anywhere(raw))
         assert not found, f"{page}.json sets removed switches {found}"
     for page, quick, r in all_runs():
         physics = {p.split(".")[1] for p in r.set if p.startswith("physics.")}
