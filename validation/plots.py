@@ -36,7 +36,8 @@ def gauges(run: Run, path: Path) -> Path:
             ax.plot(t, target, color="0.4", lw=1.0, ls="--", label="target (broker's source)")
             ax.plot(t, eta, color="C0", lw=1.0, label="SPH")
             if run.period:
-                ax.axvline(run.arrival(g), color="C3", ls=":", lw=1.0, label="the wave's arrival (the broker's live checks start here)")
+                ax.axvline(run.arrival(g), color="C3", ls=":", lw=1.0,
+                           label="the wave's arrival (the broker's live checks start here)")
             ax.set_ylabel(f"{g}\nx = {run.positions.get(g, float('nan')):.2f} m\nη [m]", fontsize=8)
             ax.grid(alpha=0.3)
         axes[0, 0].legend(fontsize=8, loc="upper left")
