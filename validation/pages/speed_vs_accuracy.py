@@ -13,7 +13,6 @@ back); full flume, `full_flume_target` sampled by `wavebroker sample`. Floating 
 largest count of the run), SPH steps, the client's peak memory."""
 from __future__ import annotations
 
-
 from validation import box_motion, metrics, plots, runner
 from validation.pages.common import Context, cell, header, missing_line, note_lines, table
 
