@@ -83,7 +83,8 @@ def reflection_check(run: rundata.Run, wins) -> Check:
             "no gauge set spaced for a reflection fit (gauges near multiples of L/2)"
         return Check("reflection K_R", why, targets.K_R, NA)
     k_r = [windows.reflection(run, gauges, w.t0, w.t1).k_r for w in wins]
-    fig = f"{100 * max(k_r):.1f} % (largest of {len(k_r)} windows; {', '.join(gauges)})"
+    over = f"largest of {len(k_r)} windows" if len(k_r) > 1 else "one window"
+    fig = f"{100 * max(k_r):.1f} % ({over}; {', '.join(gauges)})"
     return Check("reflection K_R", fig, targets.K_R, _status(targets.K_R, *k_r))
 
 
