@@ -14,11 +14,15 @@ from validation import paths, wave_theory
 from validation.scenario import RunSpec, ScenarioError
 
 
-def _walk(case: dict, path: str):
-    """The container holding the last key of a dotted path, and that key (int for a list)."""
+def _walk(case: dict, path: str, create: bool = False):
+    """The container holding the last key of a dotted path, and that key (int for a list);
+    with create, missing objects on the way are made (a case that leaves its physics to the
+    defaults has no "physics" to set a key in)."""
     keys = [int(k) if k.isdigit() else k for k in path.split(".")]
     node = case
     for k in keys[:-1]:
+        if create and isinstance(node, dict) and isinstance(k, str) and k not in node:
+            node[k] = {}
         try:
             node = node[k]
         except (KeyError, IndexError, TypeError):
@@ -39,7 +43,7 @@ def set_path(case: dict, path: str, value) -> None:
     """case[a][b][0][c] = value for "a.b.0.c" (value through `resolve`); a list index equal to
     its length appends."""
     value = resolve(value)
-    node, key = _walk(case, path)
+    node, key = _walk(case, path, create=True)
     if isinstance(node, list):
         if not isinstance(key, int) or key > len(node):
             raise ScenarioError(f"set {path!r}: index {key} outside a list of {len(node)}")

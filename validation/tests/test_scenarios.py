@@ -91,8 +91,10 @@ def test_set_path_appends_and_refuses_holes():
     assert c == {"a": {"b": [1, 2]}}
     with pytest.raises(scenario.ScenarioError):
         cases.set_path(c, "a.b.5", 3)
+    cases.set_path(c, "a.x.y", 3)  # a missing object on the way is made (no "physics" yet)
+    assert c["a"]["x"] == {"y": 3}
     with pytest.raises(scenario.ScenarioError):
-        cases.set_path(c, "a.x.y", 3)
+        cases.set_path(c, "a.b.0.z", 3)  # not through a number
 
 
 def test_flume_length_and_run_dir():
