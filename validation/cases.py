@@ -50,6 +50,8 @@ def set_path(case: dict, path: str, value) -> None:
         if key == len(node):
             node.append(value)
             return
+    if not isinstance(node, (dict, list)):
+        raise ScenarioError(f"set {path!r}: {type(node).__name__} has no keys")
     node[key] = value
 
 
