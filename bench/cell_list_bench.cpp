@@ -11,23 +11,19 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "sph_client/sph/cell_list.hpp"
+#include "sph_client/sph/parallel.hpp"
 
 namespace {
 
 using wavebroker::sph::CellList;
 using wavebroker::sph::Vec;
 
-#ifdef _OPENMP
 const bool kOneThread = [] {
-  omp_set_num_threads(1);
+  wavebroker::sph::set_thread_count(1);
   return true;
 }();
-#endif
 
 constexpr double kDp = 0.01;  // particle spacing [m]
 constexpr int kNx = 200, kNz = 100;

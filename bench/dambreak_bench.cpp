@@ -35,7 +35,7 @@
 //   0.2 s of simulated time (about 6,000 steps, as the anchor's 1-thread run) instead of `steps`;
 //   threads: only that thread count (default 1 and 2)
 
-#include <omp.h>
+#include "sph_client/sph/parallel.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -130,7 +130,7 @@ struct Result {
 // Times `steps` steps after `warmup`, or, with t_end > 0, the steps from the warm-up to t_end [s].
 Result run(Geometry geo, double h_over_dp, bool symplectic, int threads, int steps, int warmup,
            double t_end) {
-  omp_set_num_threads(threads);
+  set_thread_count(threads);
   TaitEos eos;
   eos.c0 = 20.0 * std::sqrt(kG * kColumnH);  // coefsound 20 (DualSPHysics' default)
   SolverConfig<2> cfg;

@@ -2,6 +2,7 @@
 # networking, no files), the case runner (case/: case files, geometry, outputs, the run loop and
 # its coupling to the broker through the client library) and the sph_client executable.
 add_library(wb_sph STATIC
+  sph/parallel.cpp
   sph/tait_eos.cpp
   sph/cell_list.cpp
   sph/interaction.cpp
@@ -20,7 +21,7 @@ add_library(wb_sph STATIC
   sph/open_boundary.cpp
 )
 target_include_directories(wb_sph PUBLIC ${WAVEBROKER_ROOT})
-target_link_libraries(wb_sph PUBLIC wb_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(wb_sph PUBLIC wb_common Eigen3::Eigen Threads::Threads)
 
 add_library(wb_sph_client STATIC
   stand_in.cpp

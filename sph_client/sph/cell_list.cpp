@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/input_error.hpp"
+#include "sph_client/sph/parallel.hpp"
 
 namespace wavebroker::sph {
 
@@ -91,20 +92,19 @@ void CellList<D>::build(const std::vector<Vec<D>>& x) {
   cell_.resize(n);
   xs_.resize(n);
   outside_ = 0;
-  // The cell of every particle is independent of the others: OpenMP threads share that part
-  // when there are enough particles to pay for it (the result does not depend on the threads).
-  std::size_t outside_count = 0;
-  const auto ns = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(+ : outside_count) if (n >= 16384)
-  for (std::ptrdiff_t i = 0; i < ns; ++i) {
-    bool outside = false;
-    const std::array<Index, D> c = coords_of(x[i], outside);
-    std::size_t lin = 0;
-    for (int d = 0; d < D; ++d) lin += c[d] * stride_[d];
-    cell_[i] = static_cast<Index>(lin);
-    outside_count += outside ? 1 : 0;
-  }
-  outside_ = outside_count;
+  // The cell of every particle is independent of the others: the team shares that part (the
+  // result does not depend on the threads).
+  outside_ = parallel_reduce(
+      n, std::size_t{0},
+      [&](std::size_t i, std::size_t& outside_count) {
+        bool outside = false;
+        const std::array<Index, D> c = coords_of(x[i], outside);
+        std::size_t lin = 0;
+        for (int d = 0; d < D; ++d) lin += c[d] * stride_[d];
+        cell_[i] = static_cast<Index>(lin);
+        outside_count += outside ? 1 : 0;
+      },
+      [](std::size_t a, std::size_t b) { return a + b; });
   // Counting sort: start_[c] counts cell c, the inclusive prefix sum turns it into the end of c,
   // and the scatter, run backwards, decrements each end down to the begin of its cell (keeping
   // increasing particle order within a cell).

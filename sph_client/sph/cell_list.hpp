@@ -31,9 +31,9 @@
 // reports how many there were at the last build, so the solver can decide to remove them.
 //
 // Buffers are kept between builds: a rebuild with no more particles than before allocates nothing.
-// build() computes the particles' cells on the OpenMP threads when there are many (the result
-// does not depend on the thread count). The for_each_* functions are const and touch no shared
-// mutable state; for_each_neighbour may be called from several OpenMP threads at once (as long
+// build() computes the particles' cells on the thread team when there are many (parallel.hpp; the
+// result does not depend on the thread count). The for_each_* functions are const and touch no
+// shared mutable state; for_each_neighbour may be called from several threads at once (as long
 // as nobody builds meanwhile).
 
 #include <algorithm>

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "sph_client/sph/parallel.hpp"
+
 namespace wavebroker::sph {
 
 double DampingZone::weight(double s) const {
@@ -11,13 +13,11 @@ double DampingZone::weight(double s) const {
 
 template <int D>
 void DampingZone::apply(Particles<D>& P, double dt) const {
-  const auto n = static_cast<std::ptrdiff_t>(P.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (P.kind[i] != ParticleKind::fluid) continue;
+  parallel_for(P.size(), [&](std::size_t i) {
+    if (P.kind[i] != ParticleKind::fluid) return;
     const double w = weight(P.pos[i][axis]);
     if (w > 0.0) P.vel[i] *= std::max(0.0, 1.0 - dt * beta * w);
-  }
+  });
 }
 
 template void DampingZone::apply<2>(Particles<2>&, double) const;

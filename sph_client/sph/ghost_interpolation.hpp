@@ -46,7 +46,7 @@
 // Fluid neighbours only: every particle whose kind is not ParticleKind::fluid (walls, inlet and
 // outlet buffers, bodies) is left out, as DualSPHysics' InOut extrapolation does.
 //
-// Threads: all functions are const and read only; ghost nodes may be sampled from several OpenMP
+// Threads: all functions are const and read only; ghost nodes may be sampled from several
 // threads at once (as long as the cell list is not rebuilt meanwhile).
 
 #include <cstddef>

@@ -20,21 +20,17 @@ HydrostaticSeries::HydrostaticSeries(const TaitEos& e, double max_abs_g_dot_r) :
 
 template <int D>
 void update_pressure(Particles<D>& P, const TaitEos& eos) {
-  const auto n = static_cast<std::ptrdiff_t>(P.size());
   assert(P.p.size() == P.size() && P.rho.size() == P.size());
   const int whole = WholePower::exponent_of(eos.gamma);
-  const bool threads = use_threads(P.size());
   if (whole == 0) {
-#pragma omp parallel for schedule(static) if (threads)
-    for (std::ptrdiff_t a = 0; a < n; ++a) P.p[a] = eos.pressure(P.rho[a]);
+    parallel_for(P.size(), [&](std::size_t a) { P.p[a] = eos.pressure(P.rho[a]); });
     return;
   }
   const double B = eos.B(), rho0 = eos.rho0;
-#pragma omp parallel for schedule(static) if (threads)
-  for (std::ptrdiff_t a = 0; a < n; ++a) {
+  parallel_for(P.size(), [&](std::size_t a) {
     assert(P.rho[a] > 0.0);
     P.p[a] = B * (WholePower::of(P.rho[a] / rho0, whole) - 1.0);
-  }
+  });
 }
 
 template <int D>
@@ -77,12 +73,17 @@ struct PairConstants {
   Vec<D> g;        // [m/s^2]
 };
 
-// The pairs of every block of every colour, run by the threads of the enclosing parallel region
-// (orphaned `omp for`; its implicit barrier separates the colours). Returns the largest
-// |v_ab . r_ab| / (r_ab^2 + eta^2) of the pairs this thread evaluated (0 if none).
+// One shared block counter per colour of the pair loop.
+template <int D>
+using ColourCounters = std::array<std::atomic<std::size_t>, CellList<D>::kColours>;
+
+// The pairs of every block of every colour, run by every member of the team (the blocks of a
+// colour taken one at a time; a barrier between the colours). Returns the largest
+// |v_ab . r_ab| / (r_ab^2 + eta^2) of the pairs this member evaluated (0 if none).
 template <int D, Ddt kDdt, bool kConc>
-double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
-                 const HydrostaticSeries& hs, InteractionWorkspace<D>& ws) {
+double pair_pass(const TeamMember& member, ColourCounters<D>& next, const CellList<D>& cells,
+                 const PairConstants<D>& k, const HydrostaticSeries& hs,
+                 InteractionWorkspace<D>& ws) {
   using Index = typename CellList<D>::Index;
   const Vec<D>* const x = cells.sorted_positions().data();
   const Vec<D>* const v = ws.vel.data();
@@ -101,9 +102,7 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
   double max_visc = 0.0;
   for (int colour = 0; colour < CellList<D>::kColours; ++colour) {
     const auto& blocks = ws.blocks[colour];
-    const auto nblocks = static_cast<std::ptrdiff_t>(blocks.size());
-#pragma omp for schedule(dynamic, 1)
-    for (std::ptrdiff_t t = 0; t < nblocks; ++t) {
+    member.for_dynamic(next[colour], blocks.size(), [&](std::size_t t) {
       for (std::size_t cell = blocks[t].first_cell; cell < blocks[t].end_cell; ++cell) {
         const Index a0 = cells.cell_begin(cell), a1 = cells.cell_end(cell);
         if (a0 == a1) continue;
@@ -193,21 +192,24 @@ double pair_pass(const CellList<D>& cells, const PairConstants<D>& k,
           max_visc = mv;
         }
       }
-    }
+    });
+    member.barrier();  // the next colour's blocks touch this colour's particles
   }
   return max_visc;
 }
 
 template <int D, bool kConc>
-double pair_pass_ddt(Ddt mode, const CellList<D>& cells, const PairConstants<D>& k,
+double pair_pass_ddt(Ddt mode, const TeamMember& m, ColourCounters<D>& next,
+                     const CellList<D>& cells, const PairConstants<D>& k,
                      const HydrostaticSeries& hs, InteractionWorkspace<D>& ws) {
   switch (mode) {
-    case Ddt::none: return pair_pass<D, Ddt::none, kConc>(cells, k, hs, ws);
+    case Ddt::none: return pair_pass<D, Ddt::none, kConc>(m, next, cells, k, hs, ws);
     case Ddt::molteni_colagrossi:
-      return pair_pass<D, Ddt::molteni_colagrossi, kConc>(cells, k, hs, ws);
-    case Ddt::fourtakas8: return pair_pass<D, Ddt::fourtakas8, kConc>(cells, k, hs, ws);
-    case Ddt::fourtakas16: return pair_pass<D, Ddt::fourtakas16, kConc>(cells, k, hs, ws);
-    case Ddt::fourtakas_pow: return pair_pass<D, Ddt::fourtakas_pow, kConc>(cells, k, hs, ws);
+      return pair_pass<D, Ddt::molteni_colagrossi, kConc>(m, next, cells, k, hs, ws);
+    case Ddt::fourtakas8: return pair_pass<D, Ddt::fourtakas8, kConc>(m, next, cells, k, hs, ws);
+    case Ddt::fourtakas16: return pair_pass<D, Ddt::fourtakas16, kConc>(m, next, cells, k, hs, ws);
+    case Ddt::fourtakas_pow:
+      return pair_pass<D, Ddt::fourtakas_pow, kConc>(m, next, cells, k, hs, ws);
   }
   return 0.0;
 }
@@ -223,7 +225,6 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
   assert(P.vel.size() == P.size() && P.rho.size() == P.size() && P.p.size() == P.size() &&
          P.mass.size() == P.size() && P.kind.size() == P.size());
   const std::size_t n = P.size();
-  const auto ns = static_cast<std::ptrdiff_t>(n);
   const TaitEos& eos = prm.eos;
   const DeltaSph& dsph = prm.delta_sph;
 
@@ -270,12 +271,12 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
   }
   const auto& order = cells.order();
 
-  double max_visc = 0.0;
-#pragma omp parallel reduction(max : max_visc) if (use_threads(P.size()))
-  {
+  ThreadTeam& team = team_for(n);
+  ColourCounters<D> next{};
+  std::vector<double> max_visc(static_cast<std::size_t>(team.size()), 0.0);
+  team.run_timed([&](const TeamMember& member) {
     // The fields in slot order; the sums zeroed.
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t s = 0; s < ns; ++s) {
+    member.for_static(n, [&](std::size_t s) {
       const std::size_t i = order[s];
       const double rho = P.rho[i];
       assert(rho > 0.0);
@@ -285,9 +286,9 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
       ws.mass[s] = P.mass[i];
       ws.volume[s] = P.mass[i] / rho;
       ws.role[s] = P.kind[i] == ParticleKind::fluid  ? kFluidRole
-                    : P.kind[i] == ParticleKind::body ? kBodyRole
-                    : is_buffer(P.kind[i])            ? kBufferRole
-                                                      : kBoundaryRole;
+                   : P.kind[i] == ParticleKind::body ? kBodyRole
+                   : is_buffer(P.kind[i])            ? kBufferRole
+                                                     : kBoundaryRole;
       ws.acc[s].setZero();
       ws.drho[s] = 0.0;
       ws.ddt[s] = 0.0;
@@ -296,13 +297,13 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
         ws.grad_c[s].setZero();
         ws.div_r[s] = 0.0;
       }
-    }
-    // The pairs (the barrier at the end of the loop above: all fields are in place).
-    max_visc = conc ? pair_pass_ddt<D, true>(mode, cells, k, hs, ws)
-                    : pair_pass_ddt<D, false>(mode, cells, k, hs, ws);
+    });
+    member.barrier();  // all fields in place before the pairs
+    max_visc[static_cast<std::size_t>(member.rank())] =
+        conc ? pair_pass_ddt<D, true>(mode, member, next, cells, k, hs, ws)
+             : pair_pass_ddt<D, false>(mode, member, next, cells, k, hs, ws);
     // Back to particle order: gravity, prescribed motion, the near-boundary rule of eq. (9).
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t s = 0; s < ns; ++s) {
+    member.for_static(n, [&](std::size_t s) {
       const std::size_t i = order[s];
       if (conc) {
         out.grad_c[i] = ws.grad_c[s];
@@ -317,9 +318,9 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
         out.acc[i] = ws.role[s] == kBodyRole ? ws.acc[s] : Vec<D>::Zero();
         out.drho[i] = ws.drho[s];
       }
-    }
-  }
-  out.max_visc = max_visc;
+    });
+  });
+  out.max_visc = *std::max_element(max_visc.begin(), max_visc.end());
 }
 
 template <int D>

@@ -34,7 +34,7 @@
 // (InteractionWorkspace). Each term is one of the inline functions below, called by that loop.
 // The pairs are grouped into blocks of cells (CellList::colour_blocks) whose order of addition
 // into every particle is fixed by the grid, so the result is bit-identical for any number of
-// OpenMP threads.
+// threads of the team (parallel.hpp).
 
 #include <algorithm>
 #include <array>

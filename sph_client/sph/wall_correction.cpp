@@ -48,28 +48,26 @@ WallCorrectionStats correct_wall_densities(Particles<D>& P, const CellList<D>& c
   assert(cells.size() == P.size() && cells.cell_size() >= 2.0 * prm.h);
   assert(P.ghost.size() == P.size());
   const GhostInterpolator<D> gi(prm.h, wc.ghost);
-  const auto n = static_cast<std::ptrdiff_t>(P.size());
-  std::size_t first_order = 0, shepard = 0, none = 0, clamped = 0;
   // Writes rho of boundary particles only; the interpolation reads rho of fluid particles only.
-#pragma omp parallel for schedule(static) reduction(+ : first_order, shepard, none, clamped) \
-    if (use_threads(P.size()))
-  for (std::ptrdiff_t b = 0; b < n; ++b) {
-    const auto i = static_cast<std::size_t>(b);
-    if (!has_wall_correction(P, i)) continue;
-    GhostMethod method = GhostMethod::none;
-    bool was_clamped = false;
-    P.rho[i] = corrected_wall_density(P, cells, gi, prm, i, method, was_clamped);
-    first_order += method == GhostMethod::first_order ? 1 : 0;
-    shepard += method == GhostMethod::shepard ? 1 : 0;
-    none += method == GhostMethod::none ? 1 : 0;
-    clamped += was_clamped ? 1 : 0;
-  }
-  WallCorrectionStats st;
-  st.first_order = first_order;
-  st.shepard = shepard;
-  st.none = none;
-  st.clamped = clamped;
-  return st;
+  return parallel_reduce(
+      P.size(), WallCorrectionStats{},
+      [&](std::size_t i, WallCorrectionStats& st) {
+        if (!has_wall_correction(P, i)) return;
+        GhostMethod method = GhostMethod::none;
+        bool was_clamped = false;
+        P.rho[i] = corrected_wall_density(P, cells, gi, prm, i, method, was_clamped);
+        st.first_order += method == GhostMethod::first_order ? 1 : 0;
+        st.shepard += method == GhostMethod::shepard ? 1 : 0;
+        st.none += method == GhostMethod::none ? 1 : 0;
+        st.clamped += was_clamped ? 1 : 0;
+      },
+      [](WallCorrectionStats a, const WallCorrectionStats& b) {
+        a.first_order += b.first_order;
+        a.shepard += b.shepard;
+        a.none += b.none;
+        a.clamped += b.clamped;
+        return a;
+      });
 }
 
 template <int D>

@@ -17,9 +17,6 @@
 #include <vector>
 
 #include <gtest/gtest.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "sph_client/sph/cell_list.hpp"
 #include "sph_client/sph/interaction.hpp"
@@ -764,7 +761,9 @@ TEST(Interaction, MatchesBruteForceOracleIn3D) {
   expect_matches_oracle(P, params<3>(0.2, true), "3-D");
   const Rates<3> r = rates_of(P, params<3>(0.2, true));
   for (std::size_t a = 0; a < P.size(); ++a) {
-    if (P.kind[a] == ParticleKind::wall) EXPECT_EQ(r.acc[a], Vec<3>::Zero());
+    if (P.kind[a] == ParticleKind::wall) {
+      EXPECT_EQ(r.acc[a], Vec<3>::Zero());
+    }
   }
 }
 
@@ -791,19 +790,18 @@ TEST(Interaction, WorkspaceIsReusedWithoutAllocating) {
 // compute_rates adds each particle's pair terms in an order fixed by the cell grid (blocks of
 // cells, colour by colour), not by the threads: bit-identical for any thread count.
 TEST(Interaction, BitIdenticalWithOneTwoAndThreeThreads) {
-#ifndef _OPENMP
-  GTEST_SKIP() << "built without OpenMP";
-#else
   Particles<2> P = wall_case(12);
   auto prm = params<2>(0.2, true);
   prm.delta_sph.form = DeltaSph::Form::fourtakas;
   update_pressure(P, prm.eos);
-  const int saved = omp_get_max_threads();
+  const int saved = thread_team().size();
   const std::size_t saved_min = min_parallel_particles().exchange(0);  // a small case, threaded
-  omp_set_num_threads(1);
+  set_thread_count(1);
   const Rates<2> one = rates_of(P, prm);
   for (int threads : {2, 3}) {
-    omp_set_num_threads(threads);
+    set_thread_count(threads);
+    ASSERT_EQ(thread_team().size(), threads);
+    thread_team().governor().set_adaptive(false);  // the team itself, whatever it costs
     const Rates<2> many = rates_of(P, prm);
     for (std::size_t a = 0; a < P.size(); ++a) {
       EXPECT_EQ(one.acc[a], many.acc[a]) << a;
@@ -811,9 +809,8 @@ TEST(Interaction, BitIdenticalWithOneTwoAndThreeThreads) {
     }
     EXPECT_EQ(one.max_visc, many.max_visc);
   }
-  omp_set_num_threads(saved);
+  set_thread_count(saved);
   min_parallel_particles() = saved_min;
-#endif
 }
 
 }  // namespace
