@@ -38,6 +38,7 @@ find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 
+add_subdirectory(wave_theory)
 add_subdirectory(wave_sources)
 add_subdirectory(server)
 add_subdirectory(sph_client)

@@ -25,7 +25,7 @@
 
 #include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
-#include "wave_sources/zero_crossing.hpp"
+#include "wave_theory/zero_crossing.hpp"
 
 using namespace wavebroker::waves;
 

@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "wave_sources/zero_crossing.hpp"
+#include "wave_theory/zero_crossing.hpp"
 
 namespace wavebroker::server {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <numbers>
 
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::server {
 

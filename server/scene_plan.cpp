@@ -7,7 +7,7 @@
 
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 #include "wave_sources/validity.hpp"
 
 namespace wavebroker::server {

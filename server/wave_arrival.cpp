@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::server {
 

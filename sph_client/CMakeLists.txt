@@ -29,7 +29,7 @@ add_library(wb_sph_client STATIC
   case/floating_bodies.cpp
 )
 target_include_directories(wb_sph_client PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(wb_sph_client PUBLIC wb_protocol wb_wave_sources wb_common spdlog::spdlog Eigen3::Eigen
+target_link_libraries(wb_sph_client PUBLIC wb_protocol wb_wave_theory wb_common spdlog::spdlog Eigen3::Eigen
   OpenMP::OpenMP_CXX ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 
 add_executable(sph_client main.cpp)

@@ -10,11 +10,15 @@ function(wb_test name)
 endfunction()
 
 wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp)
-wb_test(test_wave_sources wave_sources/test_dispersion.cpp wave_sources/test_linear_wave.cpp
+# wave_theory links nothing of the broker: its tests link only it, which keeps it that way.
+add_executable(test_wave_theory wave_theory/test_dispersion.cpp wave_theory/test_piston_wavemaker.cpp
+  wave_theory/test_zero_crossing.cpp)
+target_link_libraries(test_wave_theory PRIVATE wb_wave_theory GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_wave_theory DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+wb_test(test_wave_sources wave_sources/test_linear_wave.cpp
   wave_sources/test_stokes.cpp wave_sources/test_stream_function.cpp
   wave_sources/test_irregular_wave.cpp wave_sources/test_replay.cpp
-  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp
-  wave_sources/test_piston_wavemaker.cpp)
+  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp)
 # Measured flume data is read where it lives (../shared/data), never copied into the project.
 target_compile_definitions(test_wave_sources PRIVATE
   WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data" WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")

@@ -1,8 +1,6 @@
 # wave_sources: eta(x,t), u(x,z,t), w(x,z,t) of the wave fields the broker serves.
 add_library(wb_wave_sources STATIC
   wave_source.cpp
-  dispersion.cpp
-  ramp.cpp
   linear_wave.cpp
   stokes_coefficients.cpp
   stokes_wave.cpp
@@ -11,12 +9,9 @@ add_library(wb_wave_sources STATIC
   stream_function_wave.cpp
   wave_spectrum.cpp
   irregular_wave.cpp
-  time_series.cpp
   replay_wave.cpp
   sample_table.cpp
   cross_fade.cpp
-  zero_crossing.cpp
-  piston_wavemaker.cpp
   source_factory.cpp
   fnpf/fd_stencil.cpp
   fnpf/bathymetry.cpp
@@ -33,5 +28,5 @@ add_library(wb_wave_sources STATIC
   fnpf/fnpf_spec.cpp
 )
 target_include_directories(wb_wave_sources PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(wb_wave_sources PUBLIC wb_common nlohmann_json::nlohmann_json Eigen3::Eigen
+target_link_libraries(wb_wave_sources PUBLIC wb_wave_theory wb_common nlohmann_json::nlohmann_json Eigen3::Eigen
   ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})

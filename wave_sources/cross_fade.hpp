@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::waves {

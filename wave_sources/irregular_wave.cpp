@@ -9,7 +9,7 @@
 #include <string>
 
 #include "wave_sources/spec_keys.hpp"
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::waves {
 namespace {

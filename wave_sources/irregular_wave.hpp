@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "common/json_fields.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/wave_source.hpp"
 #include "wave_sources/wave_spectrum.hpp"
 

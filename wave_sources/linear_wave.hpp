@@ -9,7 +9,7 @@
 // (Dean & Dalrymple 1991, ch. 3). Above z = 0 the formulas are used as they are up to the
 // surface (no stretching): at linear order the difference is O(a^2).
 
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::waves {

@@ -11,8 +11,8 @@
 #include <unsupported/Eigen/FFT>
 
 #include "wave_sources/spec_keys.hpp"
-#include "wave_sources/dispersion.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/dispersion.hpp"
+#include "wave_theory/ramp.hpp"
 
 namespace wavebroker::waves {
 namespace {

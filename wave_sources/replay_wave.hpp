@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "common/json_fields.hpp"
-#include "wave_sources/time_series.hpp"
+#include "wave_theory/time_series.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::waves {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::waves {
 

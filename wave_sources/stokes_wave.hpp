@@ -21,7 +21,7 @@
 // nothing jumps at t = 0.
 
 #include "wave_sources/mean_current.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/stokes_coefficients.hpp"
 #include "wave_sources/wave_source.hpp"
 

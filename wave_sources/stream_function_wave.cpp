@@ -11,7 +11,7 @@
 
 #include <Eigen/Dense>
 
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 #include "wave_sources/spec_keys.hpp"
 #include "wave_sources/validity.hpp"
 

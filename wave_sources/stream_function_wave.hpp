@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "common/json_fields.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/mean_current.hpp"
 #include "wave_sources/wave_source.hpp"
 

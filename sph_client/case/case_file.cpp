@@ -10,8 +10,8 @@
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
 #include "protocol/codec.hpp"
-#include "wave_sources/piston_wavemaker.hpp"
-#include "wave_sources/time_series.hpp"
+#include "wave_theory/piston_wavemaker.hpp"
+#include "wave_theory/time_series.hpp"
 
 namespace wavebroker::sph {
 

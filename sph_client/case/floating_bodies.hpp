@@ -12,7 +12,7 @@
 // ("omega" about +y, as body.csv's pitch: see body_row). "damping": linear dampers {"x", "z",
 // "theta"} (a power take-off; sph::BodySpec::damping).
 //
-// Prescribed motion ("motion", a piston wavemaker paddle: wave_sources/piston_wavemaker.hpp):
+// Prescribed motion ("motion", a piston wavemaker paddle: wave_theory/piston_wavemaker.hpp):
 // {"kind": "piston", H, T, depth, order 1|2, ramp_periods} or {"kind": "piston_file", file,
 // time_column, x_column, scale, time_offset}; the body then translates along x by X(t) and takes
 // no mass properties; body.csv's fx is the force on the paddle.
@@ -24,7 +24,7 @@
 
 #include "sph_client/case/geometry.hpp"
 #include "sph_client/sph/rigid_body.hpp"
-#include "wave_sources/piston_wavemaker.hpp"
+#include "wave_theory/piston_wavemaker.hpp"
 
 namespace wavebroker::sph {
 

@@ -21,7 +21,7 @@
 #include "wave_sources/fnpf/fnpf_model.hpp"
 #include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
-#include "wave_sources/zero_crossing.hpp"
+#include "wave_theory/zero_crossing.hpp"
 
 using namespace wavebroker;
 using namespace wavebroker::waves;

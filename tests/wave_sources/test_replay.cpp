@@ -24,10 +24,10 @@
 
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 #include "wave_sources/linear_wave.hpp"
 #include "wave_sources/replay_wave.hpp"
-#include "wave_sources/time_series.hpp"
+#include "wave_theory/time_series.hpp"
 
 namespace wavebroker::waves {
 namespace {

@@ -31,7 +31,7 @@
 #include "wave_sources/fnpf/laplace_operator.hpp"
 #include "wave_sources/fnpf/relaxation_zone.hpp"
 #include "wave_sources/fnpf/sigma_grid.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::waves::fnpf {

@@ -1,4 +1,4 @@
-// Piston wavemaker signals (wave_sources/piston_wavemaker.hpp): the Biesel transfer function
+// Piston wavemaker signals (wave_theory/piston_wavemaker.hpp): the Biesel transfer function
 // against the stroke DualSPHysics logs and its shallow/deep limits, Madsen's second-order term in
 // deep water, the velocity against the displacement's derivative (ramp included), and a measured
 // paddle file.
@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "common/input_error.hpp"
-#include "wave_sources/dispersion.hpp"
-#include "wave_sources/piston_wavemaker.hpp"
+#include "wave_theory/dispersion.hpp"
+#include "wave_theory/piston_wavemaker.hpp"
 
 namespace wavebroker::waves {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::waves {
 namespace {

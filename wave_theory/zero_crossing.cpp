@@ -1,4 +1,4 @@
-#include "wave_sources/zero_crossing.hpp"
+#include "wave_theory/zero_crossing.hpp"
 
 #include <algorithm>
 #include <limits>

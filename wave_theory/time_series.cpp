@@ -1,4 +1,4 @@
-#include "wave_sources/time_series.hpp"
+#include "wave_theory/time_series.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "wave_sources/piston_wavemaker.hpp"
+#include "wave_theory/piston_wavemaker.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "common/input_error.hpp"
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::waves {
 

@@ -1,4 +1,4 @@
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 
 #include <cmath>
 #include <numbers>

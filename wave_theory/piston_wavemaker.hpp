@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "wave_sources/ramp.hpp"
-#include "wave_sources/time_series.hpp"
+#include "wave_theory/ramp.hpp"
+#include "wave_theory/time_series.hpp"
 
 namespace wavebroker::waves {
 

@@ -1,4 +1,4 @@
-#include "wave_sources/dispersion.hpp"
+#include "wave_theory/dispersion.hpp"
 
 #include <cmath>
 #include <stdexcept>
