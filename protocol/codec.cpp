@@ -83,98 +83,19 @@ BoundaryLine line_from(const json& j, const std::string& path) {
 
 }  // namespace
 
-json absorption_json(const AbsorptionSettings& a) {
-  json j = {{"inlet", a.inlet}, {"outlet", a.outlet}, {"filter_time", a.filter_time}};
-  if (a.start_time) j["start_time"] = *a.start_time;
-  const auto delay = [&](std::size_t k) -> json {
-    return a.delay_travel_time[k] ? json("travel_time") : json(a.delay[k]);
-  };
-  if (delay(0) == delay(1)) {
-    if (delay(0) != json(0.0)) j["delay"] = delay(0);
-  } else {
-    j["delay"] = {{"inlet", delay(0)}, {"outlet", delay(1)}};
-  }
-  switch (a.gain) {
-    case AbsorptionGain::shallow_water: j["gain"] = "shallow_water"; break;
-    case AbsorptionGain::piston: j["gain"] = "piston"; break;
-    case AbsorptionGain::linear: j["gain"] = "linear"; break;
-    case AbsorptionGain::given: j["gain"] = a.gain_value; break;
-  }
-  return j;
-}
-
 namespace {
 
-bool boolean_or(const JsonFields& f, const json& obj, const char* key, bool fallback) {
-  if (!f.has(key)) return fallback;
-  const json& v = obj.at(key);
-  if (!v.is_boolean()) f.fail(key, "expected true or false");
-  return v.get<bool>();
-}
-
-AbsorptionSettings absorption_from(const json& j, const std::string& path) {
-  JsonFields f(j, path);
-  f.only({"inlet", "outlet", "filter_time", "start_time", "gain", "delay"});
-  AbsorptionSettings a;
-  a.inlet = boolean_or(f, j, "inlet", true);
-  a.outlet = boolean_or(f, j, "outlet", true);
-  a.filter_time = f.number_or("filter_time", 0.0);
-  if (f.has("start_time")) a.start_time = f.number("start_time");
-  if (f.has("delay")) {
-    // A number [s] or "travel_time", for both boundaries or as {"inlet": .., "outlet": ..}.
-    const auto one = [](const JsonFields& g, const json& v, const char* key, double& d, bool& travel) {
-      if (v == "travel_time") {
-        travel = true;
-      } else if (v.is_number()) {
-        d = g.number(key);
-      } else {
-        g.fail(key, "expected a number [s] or \"travel_time\"");
-      }
-    };
-    const json& v = j.at("delay");
-    if (v.is_object()) {
-      const JsonFields g(v, f.path("delay"));
-      g.only({"inlet", "outlet"});
-      if (g.has("inlet")) one(g, v.at("inlet"), "inlet", a.delay[0], a.delay_travel_time[0]);
-      if (g.has("outlet")) one(g, v.at("outlet"), "outlet", a.delay[1], a.delay_travel_time[1]);
-    } else {
-      one(f, v, "delay", a.delay[0], a.delay_travel_time[0]);
-      a.delay[1] = a.delay[0];
-      a.delay_travel_time[1] = a.delay_travel_time[0];
-    }
-  }
-  if (f.has("gain")) {
-    const json& g = j.at("gain");
-    if (g.is_number()) {
-      a.gain = AbsorptionGain::given;
-      a.gain_value = f.number("gain");
-    } else if (g == "shallow_water") {
-      a.gain = AbsorptionGain::shallow_water;
-    } else if (g == "piston") {
-      a.gain = AbsorptionGain::piston;
-    } else if (g == "linear") {
-      a.gain = AbsorptionGain::linear;
-    } else {
-      f.fail("gain", "expected \"shallow_water\", \"piston\", \"linear\" or a number [1/s]");
-    }
-  }
-  return a;
-}
-
 json two_way_json(const TwoWaySettings& t) {
-  json j = {{"relax_width", t.relax_width}, {"filter_width", t.filter_width},
-            {"relax_time", t.relax_time}};
+  json j = {{"relax_width", t.relax_width}};
   if (t.mask_end > t.mask_begin) j["mask"] = {t.mask_begin, t.mask_end};
   return j;
 }
 
 TwoWaySettings two_way_from(const json& j, const std::string& path) {
   JsonFields f(j, path);
-  f.only({"relax_width", "mask", "filter_width", "relax_time"});
+  f.only({"relax_width", "mask"});
   TwoWaySettings t;
   t.relax_width = f.number("relax_width");
-  t.filter_width = f.number_or("filter_width", 0.0);
-  t.relax_time = f.number_or("relax_time", TwoWaySettings{}.relax_time);
   if (f.has("mask")) {
     const std::vector<double> m = f.numbers("mask", 2);
     if (m.size() != 2) f.fail("mask", "expected [x_begin, x_end] [m]");
@@ -221,10 +142,6 @@ std::uint32_t read_count(ByteReader& r, const char* what) {
 
 }  // namespace
 
-AbsorptionSettings absorption_settings_from(const json& j, const std::string& path) {
-  return absorption_from(j, path);
-}
-
 // ---- hello -------------------------------------------------------------------------------
 
 Bytes encode(const Hello& m) {
@@ -238,7 +155,7 @@ Bytes encode(const Hello& m) {
                 {"outlet", line_json(s.outlet)},
                 {"gauge_x", s.gauge_x},
                 {"two_way_x", s.two_way_x}};
-  if (s.absorption) scene["absorption"] = absorption_json(*s.absorption);
+  scene["absorption"] = s.absorption;
   if (s.two_way) scene["two_way"] = two_way_json(*s.two_way);
   json j = {{"protocol_version", m.protocol_version},
             {"client_name", m.client_name},
@@ -269,7 +186,9 @@ Hello decode_hello(ByteSpan payload) {
     m.scene.gauge_x = s.numbers_or_empty("gauge_x", kMaxArray);
     m.scene.two_way_x = s.numbers_or_empty("two_way_x", kMaxArray);
     if (s.has("absorption")) {
-      m.scene.absorption = absorption_from(s.object("absorption"), "hello.scene.absorption");
+      const json& a = s.any("absorption");
+      if (!a.is_boolean()) s.fail("absorption", "expected true or false");
+      m.scene.absorption = a.get<bool>();
     }
     if (s.has("two_way")) m.scene.two_way = two_way_from(s.object("two_way"), "hello.scene.two_way");
     if (f.has("source")) {
@@ -485,34 +404,14 @@ void check_positions(const std::vector<double>& xs, const char* name) {
   }
 }
 
-// Absorption needs its gauges (WG_in = gauge_x[0], WG_out = gauge_x[1]) and sane times.
-void check_absorption(const AbsorptionSettings& a, std::size_t n_gauge) {
-  const std::string key = "hello.scene.absorption.";
-  if (!std::isfinite(a.filter_time) || a.filter_time < 0.0) {
-    throw ProtocolError(ErrorCode::bad_scene, key + "filter_time = " + std::to_string(a.filter_time) +
-                                                  " s must be finite and >= 0 (0: no filter)");
-  }
-  if (a.gain == AbsorptionGain::given && !(std::isfinite(a.gain_value) && a.gain_value > 0.0)) {
-    throw ProtocolError(ErrorCode::bad_scene, key + "gain = " + std::to_string(a.gain_value) +
-                                                  " 1/s must be finite and > 0");
-  }
-  for (double d : a.delay) {
-    if (!std::isfinite(d) || d < 0.0) {
-      throw ProtocolError(ErrorCode::bad_scene, key + "delay = " + std::to_string(d) +
-                                                    " s must be finite and >= 0 (0: none)");
-    }
-  }
-  if (a.start_time && !std::isfinite(*a.start_time)) {
-    throw ProtocolError(ErrorCode::bad_scene, key + "start_time is not finite");
-  }
-  if (a.inlet && n_gauge < 1) {
-    throw ProtocolError(ErrorCode::bad_scene, key + "inlet needs the inlet gauge WG_in = "
-                                                    "hello.scene.gauge_x[0], but gauge_x is empty");
-  }
-  if (a.outlet && n_gauge < 2) {
+// Absorption needs its gauges WG_in = gauge_x[0] and WG_out = gauge_x[1].
+void check_absorption(std::size_t n_gauge) {
+  if (n_gauge < 2) {
     throw ProtocolError(ErrorCode::bad_scene,
-                        key + "outlet needs the outlet gauge WG_out = hello.scene.gauge_x[1], but "
-                              "gauge_x has " + std::to_string(n_gauge) + " entries");
+                        "hello.scene.absorption: true (the default) needs the gauges WG_in = "
+                        "hello.scene.gauge_x[0] and WG_out = gauge_x[1], but gauge_x has " +
+                            std::to_string(n_gauge) + " entries (send \"absorption\": false for "
+                            "none)");
   }
 }
 
@@ -529,8 +428,6 @@ void check_two_way(const TwoWaySettings& t, const std::vector<double>& x) {
     bad("relax_width = " + std::to_string(t.relax_width) + " m must be > 0 and at most half of "
         "two_way_x's stretch (" + std::to_string(x.back() - x.front()) + " m)");
   }
-  if (!std::isfinite(t.filter_width) || t.filter_width < 0.0) bad("filter_width must be finite and >= 0");
-  if (!std::isfinite(t.relax_time) || t.relax_time < 0.0) bad("relax_time must be finite and >= 0 (0: overwrite)");
   if (!std::isfinite(t.mask_begin) || !std::isfinite(t.mask_end) || t.mask_end < t.mask_begin) {
     bad("mask must be [x_begin, x_end] with x_begin <= x_end");
   }
@@ -553,7 +450,7 @@ void validate_scene(const Scene& s) {
   check_line(s.outlet, s.depth, "outlet");
   check_positions(s.gauge_x, "gauge_x");
   check_positions(s.two_way_x, "two_way_x");
-  if (s.absorption) check_absorption(*s.absorption, s.gauge_x.size());
+  if (s.absorption) check_absorption(s.gauge_x.size());
   if (s.two_way) check_two_way(*s.two_way, s.two_way_x);
 }
 

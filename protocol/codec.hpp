@@ -30,14 +30,6 @@ Bytes encode(const ControlReply& m);
 Bytes encode(const ErrorMessage& m);
 Bytes encode(const Bye& m);
 
-/// The scene's `absorption` object (PROTOCOL.md 5.1.3) as the hello carries it.
-nlohmann::json absorption_json(const AbsorptionSettings& a);
-
-/// The scene's `absorption` object (PROTOCOL.md 5.1.3), keys and types checked, for callers that
-/// read it from elsewhere (case files); throws InputError naming `path.key`. Ranges are checked
-/// where a hello is decoded, so such a caller checks filter_time >= 0 and gain > 0 itself.
-AbsorptionSettings absorption_settings_from(const nlohmann::json& j, const std::string& path);
-
 Hello decode_hello(ByteSpan payload);
 Welcome decode_welcome(ByteSpan payload);
 StepRequest decode_step_request(ByteSpan payload);

@@ -27,43 +27,12 @@ struct BoundaryLine {
   std::vector<double> z;   ///< [m] buffer-particle levels, up from still water level
 };
 
-/// The factor G [1/s] of eqs. 15-16 (u corrected by G times the elevation error).
-enum class AbsorptionGain : std::uint8_t {
-  shallow_water,  ///< G = sqrt(g/d), the paper's eqs. 15-16
-  piston,         ///< G = omega (sinh 2kd + 2kd) / (4 sinh^2 kd) at the source's period
-  given,          ///< G = AbsorptionSettings::gain_value
-  linear,         ///< G(z) = omega cosh k(z + d) / sinh kd per level, at the source's period
-};
-
-/// hello.scene.absorption: active absorption at the open boundaries (paper eqs. 15-16), done by
-/// the broker from the measured gauges WG_in = gauge_x[0] and WG_out = gauge_x[1].
-struct AbsorptionSettings {
-  bool inlet = true;                  ///< correct u_in (eq. 15); needs gauge_x[0]
-  bool outlet = true;                 ///< correct u_out (eq. 16); needs gauge_x[1]
-  double filter_time = 0.0;           ///< [s] first-order low-pass time constant; 0: no filter
-  std::optional<double> start_time;   ///< [s] no correction before; absent: while the source ramps
-  AbsorptionGain gain = AbsorptionGain::shallow_water;
-  double gain_value = 0.0;            ///< [1/s] G for AbsorptionGain::given
-  /// [s] per boundary ([0] inlet, [1] outlet): the error e = eta_WG - eta_AWAS is applied this
-  /// much later (e(t - delay)); 0: the paper
-  std::array<double, 2> delay{0.0, 0.0};
-  /// per boundary: delay = the gauge's distance from its boundary over the source's linear phase
-  /// speed, less one coupling step (the time an outgoing error wave takes from the gauge to the
-  /// buffer zone); delay[k] is then unused
-  std::array<bool, 2> delay_travel_time{false, false};
-};
-
 /// hello.scene.two_way: two-way coupling (paper eqs. 17, 18): the broker blends the client's
 /// eta_SPH at two_way_x into its FNPF model's free surface over [two_way_x.front(), .back()].
 struct TwoWaySettings {
   double relax_width = 0.0;  ///< [m] B of eq. (18) at each end of the blended stretch
   double mask_begin = 0.0;   ///< [m] a stretch around the structure left out (none when equal)
   double mask_end = 0.0;
-  double filter_width = 0.0;  ///< [m] moving average of eta_SPH along x; 0: none
-  /// [s] nudging time scale tau: each FNPF step of dt moves eta by (1 - exp(-dt / tau)) f_rel of
-  /// its difference from eta_SPH; 0 overwrites (eq. 17 as the paper applies it). The default is
-  /// why the heaving box with a damper runs (docs/validation/two_way_and_full_flume.md).
-  double relax_time = 0.05;
 };
 
 /// What the SPH client tells the broker about its domain in the hello.
@@ -77,7 +46,9 @@ struct Scene {
   BoundaryLine outlet;          ///< outlet buffer levels (u imposed)
   std::vector<double> gauge_x;  ///< [m] wave gauges; [0] = WG_in, [1] = WG_out by convention
   std::vector<double> two_way_x;  ///< [m] positions where the client sends η_SPH (two-way)
-  std::optional<AbsorptionSettings> absorption;  ///< absent: no absorption (u as the source gives it)
+  /// Active absorption (eqs. 15-16, G = sqrt(g/d)) from WG_in = gauge_x[0], WG_out = gauge_x[1];
+  /// false: u as the source gives it.
+  bool absorption = true;
   std::optional<TwoWaySettings> two_way;  ///< absent: one-way (two_way_x, if any, only recorded)
 };
 

@@ -101,7 +101,6 @@ void Broker::accept() {
     cfg.broker_name = "wavebroker 0.1.0";
     cfg.default_source = options_.default_source;
     cfg.default_fade_time = options_.default_fade_time;
-    cfg.default_absorption = options_.default_absorption;
     cfg.check_window = options_.check_window;
     cfg.check_h_over_dp = options_.check_h_over_dp;
     cfg.recorder = recorder_.get();

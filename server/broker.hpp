@@ -30,8 +30,6 @@ struct BrokerOptions {
   double default_fade_time = 2.0;     ///< [s]
   std::size_t max_sessions = 64;      ///< further connections get error "busy" and are closed
   bool handle_signals = true;         ///< SIGINT/SIGTERM shut the broker down
-  /// Active absorption for sessions whose hello names none (--absorption); empty: none.
-  std::optional<protocol::AbsorptionSettings> default_absorption;
   double check_window = 0.0;          ///< [s] accuracy-check window; 0: the source's period
   double check_h_over_dp = 2.0;       ///< checks compare errors with h = this x dp
 };

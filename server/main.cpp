@@ -152,9 +152,6 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1024u, 64u << 20))->capture_default_str();
   app.add_option("--max-sessions", opt.max_sessions, "sessions served at once; more get error busy")
       ->check(CLI::Range(1, 100000))->capture_default_str();
-  bool absorption = false;
-  app.add_flag("--absorption", absorption,
-               "active absorption (eqs. 15, 16) for sessions whose hello names none");
   app.add_option("--check-window", opt.check_window,
                  "seconds per live accuracy check (0: one period of the source)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -213,7 +210,6 @@ int main(int argc, char** argv) {
     if (*ctl_status) return control("status", ca);
     if (*ctl_swap) return control("swap_source", ca);
     if (*ctl_shutdown) return control("shutdown", ca);
-    if (absorption) opt.default_absorption = protocol::AbsorptionSettings{};
     return serve(opt, source_text, port_file);
   } catch (const std::exception& e) {
     logger("broker")->critical("{}", e.what());

@@ -196,9 +196,11 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
 
 SessionRecord::~SessionRecord() = default;
 
-void SessionRecord::open_absorption(const nlohmann::json& settings) {
+void SessionRecord::open_absorption(double gain) {
   h5("adding the absorption columns", [&] {
-    string_attribute(group_, "absorption", settings.dump());
+    H5::Attribute a = group_.createAttribute("absorption_gain", H5::PredType::NATIVE_DOUBLE,
+                                             H5::DataSpace(H5S_SCALAR));
+    a.write(H5::PredType::NATIVE_DOUBLE, &gain);
     du_in_ = std::make_unique<RecordColumn<double>>(group_, "du_in", 0);
     du_out_ = std::make_unique<RecordColumn<double>>(group_, "du_out", 0);
   });

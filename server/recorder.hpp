@@ -8,7 +8,6 @@
 //     events                                        variable-length strings ("t=1.2 swap ...")
 //     du_in, du_out [m/s]                           N rows, only with active absorption: the
 //                                                   correction added to every u_in / u_out level
-//                                                   (with the "linear" gain its depth mean)
 //     checks/   attributes: window [s], h [m]       one row per accuracy-check window (gauges only)
 //       t_begin, t_end [s], reflection_in [-]                                         M rows
 //       samples, non_finite [u64], rms_error, max_error, mean_error, rms_target,
@@ -65,8 +64,8 @@ class SessionRecord {
                 const nlohmann::json& source);
   ~SessionRecord();
 
-  /// Adds the du_in/du_out columns (and an "absorption" attribute holding `settings`).
-  void open_absorption(const nlohmann::json& settings);
+  /// Adds the du_in/du_out columns and the attribute absorption_gain = G [1/s].
+  void open_absorption(double gain);
   /// Adds the checks group; window [s] and h [m] become its attributes.
   void open_checks(double window, double h);
 

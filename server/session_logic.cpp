@@ -56,13 +56,6 @@ nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint6
   return d;
 }
 
-// The hello's settings, with "after ramp" for an absent start_time (the log and status say it).
-nlohmann::json absorption_described(const protocol::AbsorptionSettings& a) {
-  nlohmann::json j = protocol::absorption_json(a);
-  if (!a.start_time) j["start_time"] = "after ramp";
-  return j;
-}
-
 // With absorption a NaN gauge reading means "no water at the gauge" and is let through (the
 // correction skips it); infinity is never a reading.
 void require_no_infinity(const std::vector<double>& values, const char* what) {
@@ -135,13 +128,6 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
                     std::to_string(protocol::kProtocolVersion) + ")");
   }
   protocol::validate_scene(hello_.scene);
-  if (!hello_.scene.absorption && config_.default_absorption) {
-    // The broker's default: boundaries whose gauge the scene lacks are left uncorrected.
-    protocol::AbsorptionSettings a = *config_.default_absorption;
-    a.inlet = a.inlet && !hello_.scene.gauge_x.empty();
-    a.outlet = a.outlet && hello_.scene.gauge_x.size() >= 2;
-    if (a.inlet || a.outlet) hello_.scene.absorption = a;
-  }
   const nlohmann::json& spec = hello_.source.is_null() ? config_.default_source : hello_.source;
   try {
     source_ = waves::make_source(spec, hello_.scene.depth, hello_.scene.g,
@@ -186,53 +172,27 @@ bool SessionLogic::attach_two_way(waves::WaveSource& source) {
   two_way_->attach(*fnpf);
   if (fnpf->model().settings().smoothing.points == 0) {
     logger("session")->warn("session {}: two-way coupling into an fnpf source without \"smoothing\": "
-                            "the blended SPH surface carries particle noise at the grid scale, and "
-                            "without a filter both two-way runs of docs/validation/"
-                            "two_way_and_full_flume.md broke the model within 8 s; add "
-                            "\"smoothing\": {{\"points\": 13, \"order\": 10, \"every\": 1}}", id_);
+                            "the blended SPH surface carries particle noise at the grid scale, which "
+                            "can break the model; add \"smoothing\": {{\"points\": 13, \"order\": "
+                            "10, \"every\": 1}}", id_);
   }
   const protocol::TwoWaySettings& t = *hello_.scene.two_way;
   logger("session")->info("session {}: two-way coupling (eqs. 17-18): eta_SPH at {} positions "
-                          "blended over [{}, {}] m, relaxation width {} m, mask [{}, {}] m, "
-                          "filter width {} m, relax time {} s{}",
+                          "nudged in over [{}, {}] m (tau {} s), relaxation width {} m, mask [{}, {}] m",
                           id_, hello_.scene.two_way_x.size(), hello_.scene.two_way_x.front(),
-                          hello_.scene.two_way_x.back(), t.relax_width, t.mask_begin, t.mask_end,
-                          t.filter_width, t.relax_time, t.relax_time > 0.0 ? "" : " (overwrite)");
+                          hello_.scene.two_way_x.back(), kTwoWayRelaxTime, t.relax_width,
+                          t.mask_begin, t.mask_end);
   return true;
 }
 
 void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_description) {
   const protocol::Scene& s = hello_.scene;
   if (s.absorption) {
-    const int direction = s.outlet.x >= s.inlet.x ? +1 : -1;
-    const double period = source_period(source_description);
-    bool no_period = false;
-    const std::array<double, 2> delay = absorption_delays(*s.absorption, s, period, no_period);
-    absorption_ = std::make_unique<ActiveAbsorption>(*s.absorption, s.g, s.depth, direction,
-                                                     period, delay, s.inlet.z, s.outlet.z);
-    nlohmann::json a = absorption_described(*s.absorption);
-    a["gain_per_s"] = absorption_->gain();
-    a["delay_s"] = {delay[0], delay[1]};
-    if (no_period) {
-      logger("session")->warn("session {}: absorption delay \"travel_time\" needs the source's "
-                              "period (T or Tp); no delay is applied",
-                              id_);
-    }
-    if (record_) record_->open_absorption(a);
-    std::string levels;
-    if (s.absorption->gain == protocol::AbsorptionGain::linear && !s.outlet.z.empty() &&
-        !absorption_->gain_without_period()) {
-      levels = fmt::format(" (depth mean; at the outlet's levels {:.4g} to {:.4g} 1/s)",
-                           absorption_->gain_at(1, 0), absorption_->gain_at(1, s.outlet.z.size() - 1));
-    }
-    logger("session")->info("session {}: active absorption (eqs. 15-16) {}, gain G = {:.4g} 1/s{} "
-                            "(sqrt(g/d) = {:.4g} 1/s)",
-                            id_, a.dump(), absorption_->gain(), levels, std::sqrt(s.g / s.depth));
-    if (absorption_->gain_without_period()) {
-      logger("session")->warn("session {}: absorption gain {} needs the source's period "
-                              "(\"T\" or \"Tp\"), which {} has none of: using sqrt(g/d)",
-                              id_, a["gain"].dump(), source_description.dump());
-    }
+    absorption_ = std::make_unique<ActiveAbsorption>(s.g, s.depth, s.outlet.x >= s.inlet.x ? +1 : -1);
+    if (record_) record_->open_absorption(absorption_->gain());
+    logger("session")->info("session {}: active absorption (eqs. 15-16) at WG_in and WG_out, "
+                            "G = sqrt(g/d) = {:.4g} 1/s, from the end of the source's ramp",
+                            id_, absorption_->gain());
   }
   if (!s.gauge_x.empty()) {
     double window = config_.check_window;
@@ -329,7 +289,7 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   // taken at one instant and corrects u(t + dt), one coupling step later.
   ActiveAbsorption::Correction correction;
   if (absorption_) {
-    correction = absorption_->correct(req.t, req.dt, req.eta_gauge, eta_target_now_,
+    correction = absorption_->correct(req.eta_gauge, eta_target_now_,
                                       (reply.flags & protocol::step_flag_ramp) != 0,
                                       reply.values.u_in, reply.values.u_out);
     if (correction.applied) reply.flags |= protocol::step_flag_absorption;
@@ -404,11 +364,9 @@ nlohmann::json SessionLogic::status() const {
                           {"source", source_->describe()},
                           {"sessions", config_.live_sessions ? config_.live_sessions() : 1}};
   if (absorption_) {
-    reply["absorption"] = absorption_described(absorption_->settings());
-    reply["absorption"]["gain_per_s"] = absorption_->gain();
-    reply["absorption"]["delay_s"] = {absorption_->delay()[0], absorption_->delay()[1]};
-    reply["absorption"]["corrected_steps"] = absorption_->corrected_steps();
-    reply["absorption"]["skipped_non_finite"] = absorption_->skipped_non_finite();
+    reply["absorption"] = {{"gain_per_s", absorption_->gain()},
+                           {"corrected_steps", absorption_->corrected_steps()},
+                           {"skipped_non_finite", absorption_->skipped_non_finite()}};
   }
   if (two_way_) {
     reply["two_way"] = {{"blends", two_way_->stats().blends},

@@ -38,9 +38,6 @@ struct SessionConfig {
   /// Control addressed to the broker or to another session (body has "session": N, or a
   /// status from a connection without hello); returns the reply body. Empty: not available.
   std::function<nlohmann::json(const nlohmann::json& body)> broker_control;
-  /// Active absorption for sessions whose hello.scene has no "absorption" (wavebroker
-  /// --absorption); boundaries without their gauge are left uncorrected. Empty: none.
-  std::optional<protocol::AbsorptionSettings> default_absorption;
   double check_window = 0.0;     ///< [s] accuracy-check window; 0: the source's period T (else 1 s)
   double check_h_over_dp = 2.0;  ///< the checks compare errors with h = check_h_over_dp * dp
 };

@@ -22,20 +22,10 @@ void TwoWayCoupling::blend(waves::fnpf::FnpfModel& model) {
   xs_.clear();
   ext_.clear();
   if (have_) {
-    const double half = 0.5 * s_.filter_width;
     for (std::size_t i = 0; i < x_.size(); ++i) {
       if (!std::isfinite(eta_[i])) continue;
-      double sum = 0.0;
-      int n = 0;
-      // The window [x_i - w/2, x_i + w/2] over the finite samples (samples are increasing in x).
-      for (std::size_t j = i; j < x_.size() && x_[j] <= x_[i] + half; ++j) {
-        if (std::isfinite(eta_[j])) sum += eta_[j], ++n;
-      }
-      for (std::size_t j = i; j-- > 0 && x_[j] >= x_[i] - half;) {
-        if (std::isfinite(eta_[j])) sum += eta_[j], ++n;
-      }
       xs_.push_back(x_[i]);
-      ext_.push_back(sum / n);
+      ext_.push_back(eta_[i]);
     }
   }
   if (xs_.size() < 2 || 2.0 * s_.relax_width > xs_.back() - xs_.front()) {
@@ -49,7 +39,7 @@ void TwoWayCoupling::blend(waves::fnpf::FnpfModel& model) {
   b.mask_begin = s_.mask_begin;
   b.mask_end = s_.mask_end;
   // Nudging: a fraction of the difference per step, the same per second whatever the step.
-  if (s_.relax_time > 0.0) b.strength = -std::expm1(-model.settings().dt / s_.relax_time);
+  b.strength = -std::expm1(-model.settings().dt / kTwoWayRelaxTime);
   const double change = model.blend_surface(b, xs_, ext_);
   const double lag = model.time() - t_;
   ++stats_.blends;

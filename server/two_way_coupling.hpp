@@ -10,19 +10,16 @@
 // over the last B (FnpfModel::blend_surface), and nothing in the mask around the structure
 // (where the SPH surface is not a wave: the body's own faces, splashes), which f_rel approaches
 // over B the same way ("relaxation functions ... close to the masked out zone", paper section
-// 5; without them the floating box's run broke the FNPF model at t = 7.6 s). phi_s is left
-// alone (see blend_surface).
+// 5; a step in f_rel at the mask's edges breaks the model there). phi_s is left alone (see
+// blend_surface).
 //
-// Nudging. With relax_time tau > 0 each FNPF step of dt takes only a = 1 - exp(-dt / tau) of
-// that change, eta <- eta + a f_rel (eta_SPH - eta); tau = 0 is the paper's overwrite (a = 1).
-// Overwriting every step pins eta where phi_s stays the model's own: the model's wave, which
-// crosses the mask unhindered (there is no body in the FNPF model), meets a surface pinned to
-// the body's reduced wave past the mask's ramp, and the mismatch grows at the grid scale there.
-// The heaving box with a damper broke the model at t = 14.8 s that way (GMRES up to 81
-// iterations against 9 one-way, replaying its recorded eta_SPH); tau = 0.05 s (a = 0.2 at dt =
-// 0.012 s) runs it with 9, carries the same reduced wave on (0.055 against 0.054 m at x = 6.5
-// m) and follows eta_SPH closer (RMS 4.2 against 5.4 mm), the model's own propagation doing
-// between blends what the lagged sample cannot (docs/validation/two_way_and_full_flume.md).
+// Nudging. Each FNPF step of dt takes only a = 1 - exp(-dt / tau) of that change,
+// eta <- eta + a f_rel (eta_SPH - eta), with tau = kTwoWayRelaxTime: the model's own propagation
+// carries the wave between blends, and a partial pull follows the lagged, noisy sample better
+// than the paper's overwrite (a = 1), which pins eta where phi_s stays the model's own and, past
+// the mask, meets the model's unhindered wave with the body's reduced one (the FNPF model has no
+// body). Decision: tau fixed at 0.05 s, about T/24 for the paper's waves; overwriting broke the
+// model with a body that takes energy out (docs/decisions.md).
 //
 // When. Once before each FNPF step (FnpfSource::set_before_step), from the newest SPH sample.
 // That sample is older than the model: the source runs at least 1.5 of its steps ahead of the
@@ -33,11 +30,9 @@
 // about 7 degrees at T = 1.2 s, dt_c = 0.01 s, dt_FNPF = 0.012 s). Blending the difference
 // eta_SPH - eta_FNPF at t instead would feed back with that lag and is unstable at f_rel = 1.
 //
-// Filter. An optional centred moving average of filter_width [m] along x over the samples
-// (particle noise has the scale of dp; a boxcar of width w keeps sinc(pi w / L) of a wave of
-// length L: 0.996 for w = 0.1 m, L = 2 m). Non-finite samples (the gauge found no water) are
-// dropped; a step with fewer than two finite samples, or whose finite stretch is shorter than
-// 2 B, is skipped and counted.
+// Missing readings. Non-finite samples (the gauge found no water) are dropped; a step with
+// fewer than two finite samples, or whose finite stretch is shorter than 2 B, is skipped and
+// counted.
 
 #include <cstdint>
 #include <span>
@@ -48,6 +43,9 @@
 #include "wave_sources/fnpf/fnpf_source.hpp"
 
 namespace wavebroker::server {
+
+/// [s] tau of the nudging (see above).
+inline constexpr double kTwoWayRelaxTime = 0.05;
 
 class TwoWayCoupling {
  public:
@@ -77,7 +75,7 @@ class TwoWayCoupling {
   std::vector<double> eta_;  // newest sample (NaN: none yet)
   double t_ = 0.0;
   bool have_ = false;
-  std::vector<double> xs_, ext_;  // the finite, filtered samples of one blend
+  std::vector<double> xs_, ext_;  // the finite samples of one blend
   Stats stats_;
 };
 

@@ -519,21 +519,13 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       if (!cp.source.is_object()) k.fail("source", "expected a wave-source spec object");
     }
     if (k.has("absorption")) {
-      const JsonFields a(k.object("absorption"), k.path("absorption"));
-      const protocol::AbsorptionSettings s =
-          protocol::absorption_settings_from(k.object("absorption"), k.path("absorption"));
-      if (!(s.filter_time >= 0.0)) a.fail("filter_time", "expected a number >= 0 [s]");
-      if (!(s.delay[0] >= 0.0 && s.delay[1] >= 0.0)) {
-        a.fail("delay", "expected a number >= 0 [s] or \"travel_time\" (or {\"inlet\", \"outlet\"})");
-      }
-      if (s.gain == protocol::AbsorptionGain::given && !(s.gain_value > 0.0)) {
-        a.fail("gain", "expected a positive number [1/s]");
-      }
-      cp.absorption = s;
+      const auto& a = k.any("absorption");
+      if (!a.is_boolean()) k.fail("absorption", "expected true or false (eqs. 15-16 at WG_in and WG_out)");
+      cp.absorption = a.get<bool>();
     }
     if (k.has("two_way")) {
       const JsonFields t(k.object("two_way"), k.path("two_way"));
-      t.only({"spacing", "x_begin", "x_end", "relax_width", "mask", "filter_width", "relax_time"});
+      t.only({"spacing", "x_begin", "x_end", "relax_width", "mask"});
       TwoWayCase w;
       w.spacing = positive_or(t, "spacing", 0.0);
       // A gauge closer to a threshold than 2 h (4 dp) misses fluid in its kernel and reads low
@@ -550,14 +542,6 @@ CaseSpec read_case(const nlohmann::json& j, const std::string& where, const std:
       w.settings.relax_width = positive(t, "relax_width");
       if (2.0 * w.settings.relax_width > w.x_end - w.x_begin) {
         t.fail("relax_width", "expected at most half of x_end - x_begin");
-      }
-      w.settings.filter_width = t.number_or("filter_width", 0.0);
-      if (!(w.settings.filter_width >= 0.0) || !std::isfinite(w.settings.filter_width)) {
-        t.fail("filter_width", "expected a number >= 0 [m]");
-      }
-      w.settings.relax_time = t.number_or("relax_time", w.settings.relax_time);
-      if (!(w.settings.relax_time >= 0.0) || !std::isfinite(w.settings.relax_time)) {
-        t.fail("relax_time", "expected a number >= 0 [s] (0: overwrite, eq. 17)");
       }
       if (t.has("mask")) {
         const std::vector<double> m = t.numbers("mask", 2);

@@ -40,7 +40,7 @@ namespace wavebroker::sph {
 struct TwoWayCase {
   double spacing = 0.0;  ///< [m] between samples; 0: 4 dp
   double x_begin = 0.0, x_end = 0.0;  ///< [m] the sampled stretch (default: WG_in to WG_out)
-  protocol::TwoWaySettings settings;  ///< relaxation width, mask (not sampled), filter
+  protocol::TwoWaySettings settings;  ///< relaxation width, mask (not sampled)
 };
 
 struct CouplingSpec {
@@ -54,7 +54,7 @@ struct CouplingSpec {
   double dt = 0.0;             ///< coupling step dt_c [s]
   std::vector<double> gauges_x;  ///< more gauges sent to the broker (checked there too) [m]
   nlohmann::json source;       ///< wave-source spec; null: the broker's default
-  std::optional<protocol::AbsorptionSettings> absorption;  ///< absent: no active absorption
+  bool absorption = true;      ///< active absorption by the broker (eqs. 15-16)
   std::optional<TwoWayCase> two_way;  ///< absent: one-way coupling
   client::ClientOptions client;  ///< broker address (set from the command line)
 };

@@ -254,7 +254,7 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
       "geometry": {"fluid": [{"shape": "box", "lower": [0, 0], "upper": [2, 0.4]}],
                    "walls": [{"shape": "line", "points": [[-0.4, 0], [2.4, 0]], "layers": 4}]},
       "coupling": {"depth": 0.4, "inlet_x": 0, "outlet_x": 2, "dt": 0.01, "gauges_x": [1.0],
-                   "absorption": {}},
+                   "absorption": true},
       "output": {"gauges_every": 0.02, "diagnostics_every": 0.1, "progress_every": 0}})";
   }
   const fs::path out = dir / "out";

@@ -221,32 +221,27 @@ TEST(Scene, ImpossibleScenesAreRejectedWithTheKey) {
   s.dp = 1.0;
   expect_bad(s, "dp");
   s = test_scene();  // two_way_x spans 2 m: both relaxation ends must fit in it
-  s.two_way = TwoWaySettings{1.5, 0.0, 0.0, 0.0};
+  s.two_way = TwoWaySettings{1.5, 0.0, 0.0};
   expect_bad(s, "two_way.relax_width");
-  s.two_way = TwoWaySettings{0.5, 0.0, 0.0, 0.0};
+  s.two_way = TwoWaySettings{0.5, 0.0, 0.0};
   s.two_way_x = {1.0, 3.0, 2.0};
   expect_bad(s, "strictly increasing");
   s.two_way_x = {1.0};
   expect_bad(s, "at least 2");
   s = test_scene();
-  s.two_way = TwoWaySettings{0.5, 2.0, 1.0, 0.0};
+  s.two_way = TwoWaySettings{0.5, 2.0, 1.0};
   expect_bad(s, "two_way.mask");
 }
 
 TEST(Codec, TwoWaySettingsRoundTrip) {
   Hello m{1, "c", test_scene(), nullptr};
-  m.scene.two_way = TwoWaySettings{0.5, 1.4, 1.9, 0.1, 0.02};
+  m.scene.two_way = TwoWaySettings{0.5, 1.4, 1.9};
   const Hello d = decode_hello(encode(m));
   ASSERT_TRUE(d.scene.two_way.has_value());
   EXPECT_EQ(d.scene.two_way->relax_width, 0.5);
   EXPECT_EQ(d.scene.two_way->mask_begin, 1.4);
   EXPECT_EQ(d.scene.two_way->mask_end, 1.9);
-  EXPECT_EQ(d.scene.two_way->filter_width, 0.1);
-  EXPECT_EQ(d.scene.two_way->relax_time, 0.02);
   EXPECT_NO_THROW(validate_scene(d.scene));
-  Scene negative = d.scene;
-  negative.two_way->relax_time = -0.01;
-  EXPECT_THROW(validate_scene(negative), ProtocolError);
   EXPECT_FALSE(decode_hello(encode(Hello{1, "c", test_scene(), nullptr})).scene.two_way.has_value());
 }
 

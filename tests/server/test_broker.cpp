@@ -106,7 +106,7 @@ class BrokerBadInput : public ::testing::Test {
     EXPECT_EQ(good.next_step(), 20u);
     good.bye();
   }
-  protocol::Bytes hello_frame() { return protocol::frame(hello()); }
+  protocol::Bytes hello_frame() { return protocol::frame(hello(plain_flume())); }  // NaN: non_finite
 };
 
 TEST_F(BrokerBadInput, WrongMagic) {
@@ -221,7 +221,7 @@ TEST(BrokerTimeouts, SilentClientsAreClosedWithATimeoutError) {
 TEST(BrokerClient, ErrorFramesBecomeCouplingErrorsWithTheirCode) {
   EmbeddedBroker broker{any_port()};
   CouplingClient c(options_for(broker.port()));
-  protocol::Scene bad = flume();
+  protocol::Scene bad = plain_flume();
   bad.gauge_x = {};
   c.connect(bad, airy());
   try {
@@ -291,12 +291,12 @@ TEST(BrokerRecord, BadSessionsLoseNoRecordOfTheirOwnOrOthers) {
   client::ClientOptions co;
   co.port = broker->port();
   client::CouplingClient good(co);
-  good.connect(flume(), airy());
+  good.connect(plain_flume(), airy());
   std::vector<double> g(2, 0.0);
   for (int k = 0; k < 50; ++k) good.step(g);
   {
     client::CouplingClient bad(co);
-    bad.connect(flume(), airy());
+    bad.connect(plain_flume(), airy());  // without absorption NaN is not a reading
     for (int k = 0; k < 10; ++k) bad.step(g);
     std::vector<double> nan = {0.0, std::nan("")};
     EXPECT_THROW(bad.step(nan), client::CouplingError);

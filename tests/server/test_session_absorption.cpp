@@ -1,6 +1,7 @@
-// Active absorption and accuracy checks through SessionLogic: hello.scene.absorption changes u
-// by eqs. 15-16 and sets the flag, an old-style hello is served exactly as before, bad settings
-// are rejected with the key's path, and the record holds the corrections and the checks.
+// Active absorption and accuracy checks through SessionLogic: hello.scene.absorption (default
+// true) changes u by eqs. 15-16 and sets the flag, false serves u exactly as the source gives
+// it, a non-boolean or a scene without both gauges is refused with the key's path, and the record
+// holds the corrections and the checks.
 
 #include <cmath>
 #include <filesystem>
@@ -34,11 +35,9 @@ SessionConfig config(Recorder* recorder = nullptr) {
   return c;
 }
 
-protocol::Scene absorbing_flume(protocol::AbsorptionSettings a = {}) {
-  protocol::Scene s = flume();
-  s.absorption = a;
-  return s;
-}
+protocol::Scene absorbing_flume() { return flume(); }  // absorption is the default
+
+
 
 /// One session driven with eta_gauge = (what the source gave at t) + offset.
 struct Driver {
@@ -90,11 +89,8 @@ std::string error_of(const Outcome& o, ErrorCode code) {
   return e.message;
 }
 
-TEST(SessionAbsorption, OldStyleHelloIsServedExactlyAsBefore) {
-  const protocol::Bytes bytes = protocol::encode(hello(flume()));
-  const std::string text(bytes.begin(), bytes.end());
-  EXPECT_EQ(text.find("absorption"), std::string::npos);  // the encoder adds nothing new
-  Driver d(flume());
+TEST(SessionAbsorption, AbsorptionFalseServesUAsTheSourceGivesIt) {
+  Driver d(plain_flume());
   waves::LinearWave reference({0.1, 1.2, 0.4, 9.81, 0.0, 1, 0.0});
   for (int n = 0; n < 200; ++n) {
     const auto r = d.step(0.01, 0.02);  // far off target: nothing may react
@@ -102,13 +98,13 @@ TEST(SessionAbsorption, OldStyleHelloIsServedExactlyAsBefore) {
     EXPECT_DOUBLE_EQ(r.values.u_in[0], reference.u(0.0, d.scene.inlet.z[0], r.values.t));
     EXPECT_DOUBLE_EQ(r.values.u_out[2], reference.u(2.4, d.scene.outlet.z[2], r.values.t));
   }
-  // A NaN reading is still a protocol error without absorption.
+  // A NaN reading is a protocol error without absorption.
   auto req = d.request({kNaN, 0.0});
   EXPECT_THAT(error_of(feed(d.logic, req), ErrorCode::non_finite), HasSubstr("eta_gauge[0]"));
 }
 
 TEST(SessionAbsorption, CorrectsUByEqs15And16AndSetsTheFlag) {
-  Driver plain(flume()), absorbing(absorbing_flume());
+  Driver plain(plain_flume()), absorbing(absorbing_flume());
   for (int n = 0; n < 50; ++n) {
     const auto p = plain.step(0.01, 0.02);
     const auto a = absorbing.step(0.01, 0.02);
@@ -124,43 +120,8 @@ TEST(SessionAbsorption, CorrectsUByEqs15And16AndSetsTheFlag) {
   }
 }
 
-TEST(SessionAbsorption, PistonGainComesFromTheSourcesPeriod) {
-  protocol::AbsorptionSettings a;
-  a.gain = protocol::AbsorptionGain::piston;
-  Driver plain(flume()), absorbing(absorbing_flume(a));
-  // airy(): T = 1.2 s in d = 0.4 m: G = omega (sinh 2kd + 2kd) / (4 sinh^2 kd) = 4.22343 1/s
-  EXPECT_NEAR(absorbing.logic.local_control({{"command", "status"}})["absorption"]["gain_per_s"]
-                  .get<double>(),
-              4.22343, 1e-5);
-  for (int n = 0; n < 20; ++n) {
-    const auto p = plain.step(0.01, 0.02);
-    const auto r = absorbing.step(0.01, 0.02);
-    EXPECT_NEAR(r.values.u_in[0], p.values.u_in[0] - 0.01 * 4.22343, 1e-6);   // eq. 15
-    EXPECT_NEAR(r.values.u_out[0], p.values.u_out[0] + 0.02 * 4.22343, 1e-6);  // eq. 16
-  }
-}
-
-TEST(SessionAbsorption, LinearGainShapesTheCorrectionByTheScenesLevels) {
-  protocol::AbsorptionSettings a;
-  a.gain = protocol::AbsorptionGain::linear;
-  Driver plain(flume()), absorbing(absorbing_flume(a));
-  const double omega = 2.0 * std::acos(-1.0) / 1.2, d = absorbing.scene.depth;
-  for (int n = 0; n < 20; ++n) {
-    const auto p = plain.step(0.01, 0.02);
-    const auto r = absorbing.step(0.01, 0.02);
-    for (std::size_t i = 0; i < p.values.u_out.size(); ++i) {  // eq. 16 with G(z) at each level
-      const double g_z = linear_absorption_gain(omega, d, 9.81, absorbing.scene.outlet.z[i]);
-      EXPECT_NEAR(r.values.u_out[i], p.values.u_out[i] + 0.02 * g_z, 1e-12);
-    }
-    for (std::size_t i = 0; i < p.values.u_in.size(); ++i) {  // eq. 15
-      const double g_z = linear_absorption_gain(omega, d, 9.81, absorbing.scene.inlet.z[i]);
-      EXPECT_NEAR(r.values.u_in[i], p.values.u_in[i] - 0.01 * g_z, 1e-12);
-    }
-  }
-}
-
 TEST(SessionAbsorption, OnTargetGaugesLeaveUAsTheSourceGivesIt) {
-  Driver plain(flume()), absorbing(absorbing_flume());
+  Driver plain(plain_flume()), absorbing(absorbing_flume());
   for (int n = 0; n < 20; ++n) {
     const auto p = plain.step(0.0, 0.0);
     const auto a = absorbing.step(0.0, 0.0);
@@ -170,7 +131,7 @@ TEST(SessionAbsorption, OnTargetGaugesLeaveUAsTheSourceGivesIt) {
 }
 
 TEST(SessionAbsorption, NaNReadingIsSkippedInfinityIsRejected) {
-  Driver plain(flume()), absorbing(absorbing_flume());
+  Driver plain(plain_flume()), absorbing(absorbing_flume());
   const auto p = plain.step(0.0, 0.0);
   const auto a = absorbing.step_with({kNaN, kNaN});
   EXPECT_EQ(a.flags & protocol::step_flag_absorption, 0u);
@@ -183,138 +144,54 @@ TEST(SessionAbsorption, NaNReadingIsSkippedInfinityIsRejected) {
               HasSubstr("eta_gauge[0] is inf"));
 }
 
-TEST(SessionAbsorption, StartTimeHoldsTheCorrectionBack) {
-  protocol::AbsorptionSettings s;
-  s.start_time = 0.045;
-  Driver d(absorbing_flume(s));
-  for (int n = 0; n < 10; ++n) {
-    const auto r = d.step(0.01, 0.0);
-    // the request of step n is measured at t = 0.01 n
-    EXPECT_EQ((r.flags & protocol::step_flag_absorption) != 0, n >= 5) << n;
+TEST(SessionAbsorption, NoCorrectionWhileTheSourceRamps) {
+  SessionLogic logic(1, config());
+  protocol::Scene s = absorbing_flume();
+  nlohmann::json ramped = airy();
+  ramped["ramp_periods"] = 0.1;  // ramps over 0.12 s, about 12 steps
+  ASSERT_EQ(only_frame(feed(logic, hello(s, ramped))).type, MessageType::welcome);
+  int ramping_steps = 0;
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    const double t = 0.01 * static_cast<double>(k);
+    const Reply r = only_frame(feed(logic, protocol::StepRequest{k, t, 0.01, {0.05, 0.05}, {}}));
+    const auto reply = protocol::decode_step_reply(r.payload);
+    const bool ramping = (reply.flags & protocol::step_flag_ramp) != 0;
+    ramping_steps += ramping;
+    EXPECT_EQ(ramping, k < 11 || (k == 11 && ramping)) << k;  // the 12th step ends on the ramp's end
+    EXPECT_EQ((reply.flags & protocol::step_flag_absorption) != 0, !ramping) << k;
   }
+  EXPECT_GE(ramping_steps, 11);
 }
 
-TEST(SessionAbsorption, BadSettingsAreRejectedWithTheirKey) {
-  {
+TEST(SessionAbsorption, NonBooleanOrMissingGaugesAreRejectedWithTheKey) {
+  for (const nlohmann::json& bad : {nlohmann::json::object(), nlohmann::json("yes"), nlohmann::json(1),
+                                    nlohmann::json::parse(R"({"gain": "piston"})")}) {
     SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"filter_time", -1.0}}), ErrorCode::bad_scene),
-                HasSubstr("hello.scene.absorption.filter_time"));
+    EXPECT_THAT(error_of(raw_hello(logic, bad), ErrorCode::bad_payload),
+                HasSubstr("hello.scene.absorption: expected true or false"))
+        << bad.dump();
   }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"gain", "steep"}}), ErrorCode::bad_payload),
-                HasSubstr("hello.scene.absorption.gain"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"gain", -1.0}}), ErrorCode::bad_scene),
-                HasSubstr("hello.scene.absorption.gain"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", -0.1}}), ErrorCode::bad_scene),
-                HasSubstr("hello.scene.absorption.delay"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", "late"}}), ErrorCode::bad_payload),
-                HasSubstr("hello.scene.absorption.delay"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", {{"outlet", -1.0}}}}), ErrorCode::bad_scene),
-                HasSubstr("hello.scene.absorption.delay"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"delay", {{"out", 0.1}}}}), ErrorCode::bad_payload),
-                HasSubstr("hello.scene.absorption.delay.out"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"gains", 2}}), ErrorCode::bad_payload),
-                HasSubstr("hello.scene.absorption.gains"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, {{"inlet", "yes"}}), ErrorCode::bad_payload),
-                HasSubstr("hello.scene.absorption.inlet"));
-  }
-  {
-    SessionLogic logic(1, config());
-    EXPECT_THAT(error_of(raw_hello(logic, 3), ErrorCode::bad_payload),
-                HasSubstr("hello.scene.absorption"));
-  }
-  {
+  for (std::size_t n : {0u, 1u}) {
     SessionLogic logic(1, config());
     protocol::Scene s = absorbing_flume();
-    s.gauge_x.resize(1);
+    s.gauge_x.resize(n);
     EXPECT_THAT(error_of(feed(logic, hello(s)), ErrorCode::bad_scene),
-                HasSubstr("hello.scene.absorption.outlet needs"));
+                HasSubstr("hello.scene.absorption: true (the default) needs the gauges WG_in"));
   }
-  {
-    SessionLogic logic(1, config());  // inlet only: one gauge is enough
-    protocol::AbsorptionSettings a;
-    a.outlet = false;
-    protocol::Scene s = absorbing_flume(a);
-    s.gauge_x.resize(1);
-    EXPECT_EQ(only_frame(feed(logic, hello(s))).type, MessageType::welcome);
-  }
+  SessionLogic logic(1, config());  // without absorption no gauge is needed
+  protocol::Scene s = plain_flume();
+  s.gauge_x.clear();
+  EXPECT_EQ(only_frame(feed(logic, hello(s))).type, MessageType::welcome);
 }
 
-TEST(SessionAbsorption, HelloSettingsRoundTripThroughTheCodec) {
-  protocol::AbsorptionSettings a;
-  a.outlet = false;
-  a.filter_time = 0.25;
-  a.start_time = 2.5;
-  const auto h = protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))));
-  ASSERT_TRUE(h.scene.absorption);
-  EXPECT_TRUE(h.scene.absorption->inlet);
-  EXPECT_FALSE(h.scene.absorption->outlet);
-  EXPECT_EQ(h.scene.absorption->filter_time, 0.25);
-  EXPECT_EQ(h.scene.absorption->start_time, 2.5);
-  EXPECT_EQ(h.scene.absorption->gain, protocol::AbsorptionGain::shallow_water);
-  a.gain = protocol::AbsorptionGain::piston;
-  EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
-                .scene.absorption->gain,
-            protocol::AbsorptionGain::piston);
-  a.gain = protocol::AbsorptionGain::linear;
-  EXPECT_EQ(protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))))
-                .scene.absorption->gain,
-            protocol::AbsorptionGain::linear);
-  a.gain = protocol::AbsorptionGain::given;
-  a.gain_value = 3.25;
-  const auto g = protocol::decode_hello(protocol::encode(hello(absorbing_flume(a))));
-  EXPECT_EQ(g.scene.absorption->gain, protocol::AbsorptionGain::given);
-  EXPECT_EQ(g.scene.absorption->gain_value, 3.25);
-  EXPECT_EQ(g.scene.absorption->delay, (std::array<double, 2>{0.0, 0.0}));
-  EXPECT_EQ(g.scene.absorption->delay_travel_time, (std::array<bool, 2>{false, false}));
-  const auto round_trip = [&] {
-    return *protocol::decode_hello(protocol::encode(hello(absorbing_flume(a)))).scene.absorption;
-  };
-  a.delay = {0.07, 0.07};  // one number for both
-  EXPECT_EQ(round_trip().delay, a.delay);
-  a.delay = {0.0, 0.02};   // {"inlet": 0, "outlet": 0.02}
-  EXPECT_EQ(round_trip().delay, a.delay);
-  a.delay_travel_time = {false, true};
-  EXPECT_EQ(round_trip().delay_travel_time, a.delay_travel_time);
-  EXPECT_EQ(round_trip().delay[0], 0.0);
-  const auto d = protocol::decode_hello(protocol::encode(hello(absorbing_flume())));
-  ASSERT_TRUE(d.scene.absorption);
-  EXPECT_FALSE(d.scene.absorption->start_time);
-  EXPECT_FALSE(protocol::decode_hello(protocol::encode(hello(flume()))).scene.absorption);
-}
-
-TEST(SessionAbsorption, BrokerDefaultAppliesToHellosWithoutTheKey) {
-  SessionConfig c = config();
-  c.default_absorption = protocol::AbsorptionSettings{};
-  protocol::Scene one_gauge = flume();
-  one_gauge.gauge_x.resize(1);  // the outlet has no gauge: only the inlet is corrected
-  Driver d(one_gauge, c);
-  const auto r = d.step_with({d.target[0] + 0.01});
-  EXPECT_TRUE(r.flags & protocol::step_flag_absorption);
-  const auto status = d.logic.local_control({{"command", "status"}});
-  EXPECT_EQ(status["absorption"]["outlet"], false);
+TEST(SessionAbsorption, HelloSettingRoundTripsThroughTheCodecAndDefaultsToTrue) {
+  EXPECT_TRUE(protocol::decode_hello(protocol::encode(hello(absorbing_flume()))).scene.absorption);
+  EXPECT_FALSE(protocol::decode_hello(protocol::encode(hello(plain_flume()))).scene.absorption);
+  const protocol::Bytes plain = protocol::encode(hello(flume()));
+  nlohmann::json j = nlohmann::json::parse(plain.begin(), plain.end());
+  j["scene"].erase("absorption");
+  const std::string text = j.dump();
+  EXPECT_TRUE(protocol::decode_hello(protocol::Bytes(text.begin(), text.end())).scene.absorption);
 }
 
 std::string temp_file(const char* name) {
@@ -334,7 +211,7 @@ TEST(SessionAbsorption, RecordHoldsTheCorrectionsAndTheChecks) {
   {
     Recorder rec(path);
     Driver a(absorbing_flume(), config(&rec), 1);
-    Driver plain(flume(), config(&rec), 2);
+    Driver plain(plain_flume(), config(&rec), 2);
     for (int n = 0; n < 500; ++n) {  // 5 s: four whole periods of T = 1.2 s and a partial one
       a.step(0.01, -0.02);
       plain.step(0.0, 0.0);
@@ -349,7 +226,9 @@ TEST(SessionAbsorption, RecordHoldsTheCorrectionsAndTheChecks) {
   ASSERT_EQ(du_out.size(), 500u);
   EXPECT_NEAR(du_in[123], -0.01 * kC, 1e-12);
   EXPECT_NEAR(du_out[123], -0.02 * kC, 1e-12);
-  EXPECT_TRUE(f.openGroup("/session_000001").attrExists("absorption"));
+  double gain = 0.0;
+  f.openGroup("/session_000001").openAttribute("absorption_gain").read(H5::PredType::NATIVE_DOUBLE, &gain);
+  EXPECT_EQ(gain, kC);
   // u_in - du_in is the source's own velocity: the raw value can be recovered.
   const auto rms = read_doubles(f, "/session_000001/checks/rms_error");
   const auto t_begin = read_doubles(f, "/session_000001/checks/t_begin");

@@ -27,7 +27,7 @@ SessionConfig config() {
 class SessionLogicTest : public ::testing::Test {
  protected:
   SessionLogic logic{1, config()};
-  protocol::Scene scene = flume();
+  protocol::Scene scene = plain_flume();  // serving the source as it is; eqs. 15-16 elsewhere
 
   protocol::Welcome start(nlohmann::json source = nullptr) {
     const Reply r = only_frame(feed(logic, hello(scene, std::move(source))));

@@ -237,11 +237,9 @@ TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
   EXPECT_EQ(c.coupling.two_way->settings.mask_end, 0.6);
   EXPECT_NEAR(c.coupling.two_way->x_end, 1.0 - 8 * 0.02, 1e-12);  // default: WG_out
   EXPECT_NEAR(c.coupling.two_way->x_begin, 8 * 0.02, 1e-12);        // and WG_in
-  EXPECT_EQ(c.coupling.two_way->settings.relax_time, 0.05);           // nudging by default
-  j["coupling"]["two_way"]["relax_time"] = 0.0;                        // the paper's overwrite
-  EXPECT_EQ(read_case(j).coupling.two_way->settings.relax_time, 0.0);
-  j["coupling"]["two_way"]["relax_time"] = -0.1;
-  EXPECT_NE(error_of(j).find("case.coupling.two_way.relax_time"), std::string::npos) << error_of(j);
+  j["coupling"]["two_way"]["relax_time"] = 0.0;  // nudging is part of the method, not a key
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.relax_time: unknown key"), std::string::npos)
+      << error_of(j);
   j["coupling"]["two_way"].erase("relax_time");
   j["coupling"]["two_way"]["x_begin"] = 0.0;  // on the threshold the gauge reads low
   EXPECT_NE(error_of(j).find("case.coupling.two_way.x_end: expected inlet_x + 4 dp"), std::string::npos)

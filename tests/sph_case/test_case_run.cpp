@@ -159,30 +159,14 @@ TEST(CaseRun, CoupledCaseOffTheLatticeOrTheStillWaterLevelIsRefused) {
   j = base;
   j["coupling"]["gauges_x"] = {2.1};
   EXPECT_THROW(read_case(j), InputError);
-  // The absorption gain: a name or a positive number [1/s].
+  // Active absorption: on by default, a boolean (its variants left the product).
   j = base;
-  j["coupling"]["absorption"] = {{"gain", "piston"}};
-  ASSERT_TRUE(read_case(j).coupling.absorption);
-  EXPECT_EQ(read_case(j).coupling.absorption->gain, protocol::AbsorptionGain::piston);
-  j["coupling"]["absorption"] = {{"gain", "linear"}};
-  EXPECT_EQ(read_case(j).coupling.absorption->gain, protocol::AbsorptionGain::linear);
-  j["coupling"]["absorption"] = {{"gain", 4.5}};
-  EXPECT_EQ(read_case(j).coupling.absorption->gain_value, 4.5);
-  j["coupling"]["absorption"] = {{"gain", -4.5}};
-  EXPECT_NE(error(j).find("case.coupling.absorption.gain: expected a positive number"),
-            std::string::npos)
+  EXPECT_TRUE(read_case(j).coupling.absorption);
+  j["coupling"]["absorption"] = false;
+  EXPECT_FALSE(read_case(j).coupling.absorption);
+  j["coupling"]["absorption"] = nlohmann::json::object({{"gain", "piston"}});
+  EXPECT_NE(error(j).find("case.coupling.absorption: expected true or false"), std::string::npos)
       << error(j);
-  j["coupling"]["absorption"] = {{"gain", "deep"}};
-  EXPECT_NE(error(j).find("case.coupling.absorption.gain: expected \"shallow_water\""),
-            std::string::npos)
-      << error(j);
-  // The delay of the error signal: both zones, or per zone.
-  j["coupling"]["absorption"] = {{"delay", {{"outlet", "travel_time"}}}};
-  EXPECT_EQ(read_case(j).coupling.absorption->delay_travel_time, (std::array<bool, 2>{false, true}));
-  j["coupling"]["absorption"] = {{"delay", 0.05}};
-  EXPECT_EQ(read_case(j).coupling.absorption->delay, (std::array<double, 2>{0.05, 0.05}));
-  j["coupling"]["absorption"] = {{"delay", -0.05}};
-  EXPECT_NE(error(j).find("case.coupling.absorption.delay"), std::string::npos) << error(j);
 }
 
 }  // namespace

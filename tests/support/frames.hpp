@@ -33,6 +33,13 @@ inline Reply only_frame(const server::Outcome& o) {
 /// The paper's flume: d = 0.4 m, dp = 0.01 m, 2.4 m between inlet and outlet, Δt_c = 0.01 s.
 inline protocol::Scene flume() { return client::flume_scene(0.4, 0.01, 2.4, 0.01); }
 
+/// The same without active absorption: u served exactly as the source gives it.
+inline protocol::Scene plain_flume() {
+  protocol::Scene s = flume();
+  s.absorption = false;
+  return s;
+}
+
 inline protocol::Hello hello(const protocol::Scene& scene = flume(),
                              nlohmann::json source = nullptr) {
   return {protocol::kProtocolVersion, "test", scene, std::move(source)};
