@@ -1,6 +1,7 @@
-# common: the small pieces every layer shares (user-input errors, typed JSON access).
+# common: the small pieces every layer shares (user-input errors, typed JSON access, message text).
 add_library(wb_common STATIC
   json_fields.cpp
+  format.cpp
 )
 target_include_directories(wb_common PUBLIC ${WAVEBROKER_ROOT})
 target_link_libraries(wb_common PUBLIC nlohmann_json::nlohmann_json)

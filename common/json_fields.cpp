@@ -1,6 +1,9 @@
 #include "common/json_fields.hpp"
 
+#include "common/format.hpp"
+
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -87,7 +90,14 @@ void JsonFields::only(std::initializer_list<std::string_view> allowed) const {
     if (std::find(allowed.begin(), allowed.end(), it.key()) != allowed.end()) continue;
     std::string list;
     for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-    fail(it.key(), "unknown key (expected one of: " + list + ")");
+    // The key is the sender's text: as it is when it looks like a key, else a short excerpt.
+    const std::string& key = it.key();
+    const bool plain = !key.empty() && key.size() <= 64 &&
+                       std::all_of(key.begin(), key.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                       });
+    throw InputError(path_ + "." + (plain ? key : excerpt(key)) + ": unknown key (expected one of: " +
+                     list + ")");
   }
 }
 

@@ -9,6 +9,7 @@ protocol/PROTOCOL.md, and the section numbers in the comments below refer to tha
 Usage:
     python3 examples/python_client.py [--host 127.0.0.1] [--port 50007]
                                       [--steps 100] [--dt 0.02] [--timeout 10]
+    python3 examples/python_client.py --self-test     (PROTOCOL.md §9, no broker needed)
 
 Exit status: 0 on success, 1 if the connection failed or timed out, 2 for bad command-line
 arguments, 3 if the broker sent an error frame or ended the session early, 4 if the broker
@@ -27,7 +28,7 @@ import zlib
 # ---- wire constants (PROTOCOL.md §3, §4) ---------------------------------------------------
 
 MAGIC = b"WVBK"
-PROTOCOL_VERSION = 1
+PROTOCOL_VERSION = 2
 HEADER = struct.Struct("<4sHHII")  # magic, version, type, payload length, CRC-32
 MAX_PAYLOAD = 1 << 20
 
@@ -47,7 +48,7 @@ ERROR_NAMES = {
     1: "bad_magic", 2: "unsupported_version", 3: "oversize", 4: "truncated",
     5: "unknown_type", 6: "bad_checksum", 7: "bad_payload", 8: "wrong_length",
     9: "bad_state", 10: "step_out_of_order", 11: "non_finite", 12: "bad_scene",
-    13: "bad_source", 14: "timeout", 15: "shutting_down", 16: "internal",
+    13: "bad_source", 14: "timeout", 15: "shutting_down", 16: "internal", 17: "busy",
 }
 
 EXIT_CONNECTION, EXIT_BROKER, EXIT_MALFORMED = 1, 3, 4
@@ -203,7 +204,8 @@ def check_values(values, scene, t_expected, what):
 # ---- messages ------------------------------------------------------------------------------
 
 def flume_scene(dt):
-    """A 2 m flume, 0.4 m deep, with buffer levels every 0.02 m from -0.39 to 0.1 m."""
+    """A 2 m flume, 0.4 m deep, with buffer levels every 0.02 m from -0.39 to 0.1 m, and the two
+    gauges WG_in, WG_out that active absorption needs (PROTOCOL.md §5.1.1, [S6])."""
     levels = []
     k = 0
     while -0.39 + 0.02 * k <= 0.1 + 1e-12:
@@ -219,6 +221,7 @@ def flume_scene(dt):
         "outlet": {"x": 2.0, "z": list(levels)},
         "gauge_x": [0.16, 1.84],
         "two_way_x": [],
+        "absorption": True,
     }
 
 
@@ -231,6 +234,9 @@ def handshake(sock, scene):
     if welcome.get("protocol_version") != PROTOCOL_VERSION:
         raise Malformed("welcome.protocol_version is %r, expected %d"
                         % (welcome.get("protocol_version"), PROTOCOL_VERSION))
+    period = welcome.get("period")  # §5.2: a number, or absent for a source without a period
+    if period is not None and (not is_number(period) or not math.isfinite(period) or period <= 0):
+        raise Malformed("welcome.period is not a positive number: %r" % (period,))
     initial = welcome.get("initial")
     if not isinstance(initial, dict):
         raise Malformed("welcome.initial is missing or not an object")
@@ -280,18 +286,23 @@ def run_step(sock, scene, step, t, dt, eta_gauge):
 
 
 def query_status(sock):
-    """control status -> control_reply (PROTOCOL.md §8). Returns the reply object."""
+    """control status -> control_reply (PROTOCOL.md §8, [C3]). Returns the reply object."""
     send_json(sock, CONTROL, {"command": "status"})
     reply = parse_json(expect(sock, CONTROL_REPLY, "control_reply"), "control_reply")
     if reply.get("command") != "status" or reply.get("ok") is not True:
         raise BrokerError("status request failed: %s" % json.dumps(reply))
+    if not isinstance(reply.get("open_sessions"), int) or isinstance(reply.get("open_sessions"), bool):
+        raise Malformed("status.open_sessions is not an integer: %r" % (reply.get("open_sessions"),))
     return reply
 
 
 def say_bye(sock):
-    """bye -> bye (PROTOCOL.md §8)."""
+    """bye -> bye {"reason": "bye"} (PROTOCOL.md §8, [X1])."""
     send_json(sock, BYE, {"reason": "done"})
-    expect(sock, BYE, "bye")
+    payload = expect(sock, BYE, "bye")
+    reason = parse_json(payload, "bye").get("reason", "") if payload else ""
+    if reason != "bye":
+        raise Malformed("the broker answered bye with reason %r, expected 'bye'" % reason)
 
 
 # ---- main ----------------------------------------------------------------------------------
@@ -340,6 +351,27 @@ def run_session(args):
              mean_us, clamped_steps))
 
 
+def self_test():
+    """The worked examples of PROTOCOL.md §9, byte for byte, from this file's own encoders.
+    Returns the exit status: 0 when both match."""
+    payload = b'{"reason":"done"}'
+    bye = HEADER.pack(MAGIC, PROTOCOL_VERSION, BYE, len(payload), zlib.crc32(payload)) + payload
+    step = encode_step_request(0, 0.0, 0.02, [0.0, 0.0], [])
+    checks = [
+        ("bye header", bye[:16].hex(" ") == "57 56 42 4b 02 00 08 00 11 00 00 00 fe 5b 95 d6"),
+        ("step_request size", len(step) == 48),
+        ("step_request CRC-32", zlib.crc32(step) == 0x6421B0E4),
+        ("step_request dt and counts",
+         step[16:32].hex(" ") == "7b 14 ae 47 e1 7a 94 3f 02 00 00 00 00 00 00 00"),
+    ]
+    failed = [name for name, ok in checks if not ok]
+    for name in failed:
+        print("python_client: self-test: %s differs from PROTOCOL.md §9" % name, file=sys.stderr)
+    if not failed:
+        print("ok: the worked examples of PROTOCOL.md §9")
+    return 1 if failed else 0
+
+
 def parse_args(argv):
     p = argparse.ArgumentParser(description="Minimal wavebroker client (see protocol/PROTOCOL.md).")
     p.add_argument("--host", default="127.0.0.1", help="broker address (default 127.0.0.1)")
@@ -348,6 +380,8 @@ def parse_args(argv):
     p.add_argument("--dt", type=float, default=0.02, help="coupling step in s (default 0.02)")
     p.add_argument("--timeout", type=float, default=10.0,
                    help="seconds to wait for the connection and for each reply (default 10)")
+    p.add_argument("--self-test", action="store_true",
+                   help="check this client's encoders against PROTOCOL.md §9 and exit (no broker)")
     args = p.parse_args(argv)
     if not 0 < args.port < 65536:
         p.error("--port must be in 1..65535")
@@ -362,6 +396,8 @@ def parse_args(argv):
 
 def main(argv=None):
     args = parse_args(argv)
+    if args.self_test:
+        return self_test()
     try:
         run_session(args)
     except ClientError as e:

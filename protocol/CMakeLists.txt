@@ -2,7 +2,10 @@
 add_library(wb_protocol STATIC
   crc32.cpp
   frame.cpp
+  json_payload.cpp
   codec.cpp
+  step_codec.cpp
+  rules.cpp
   protocol_error.cpp
 )
 target_include_directories(wb_protocol PUBLIC ${WAVEBROKER_ROOT})

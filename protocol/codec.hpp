@@ -1,8 +1,8 @@
 #pragma once
 // Encoding and decoding of every message's payload (frame.hpp does the header). Pure
 // functions over byte buffers. Decoders check types, keys and lengths and throw ProtocolError
-// naming the field (e.g. "hello.scene.inlet.z[3]"); they do not judge the physics: that is
-// validate_scene's job.
+// naming the field (e.g. "hello.scene.inlet.z[3]"); they do not judge the physics or the ranges:
+// that is rules.hpp's job.
 
 #include <cstdint>
 #include <span>
@@ -10,16 +10,15 @@
 
 #include "protocol/frame.hpp"
 #include "protocol/messages.hpp"
+#include "protocol/rules.hpp"
 
 namespace wavebroker::protocol {
 
 using Bytes = std::vector<std::uint8_t>;
 using ByteSpan = std::span<const std::uint8_t>;
 
-/// Largest array (levels, gauges, two-way samples) a message may carry.
+/// Largest JSON array (levels, gauges, two-way samples) a message may carry.
 inline constexpr std::size_t kMaxArray = 65536;
-/// Deepest nesting of objects/arrays accepted in a JSON payload (a hello needs 4).
-inline constexpr std::size_t kMaxJsonDepth = 32;
 
 Bytes encode(const Hello& m);
 Bytes encode(const Welcome& m);
@@ -27,13 +26,16 @@ Bytes encode(const StepRequest& m);
 Bytes encode(const StepReply& m);
 Bytes encode(const Control& m);
 Bytes encode(const ControlReply& m);
-Bytes encode(const ErrorMessage& m);
+Bytes encode(const ErrorMessage& m);  ///< the message is cut to kMaxErrorMessage bytes
 Bytes encode(const Bye& m);
 
+/// A hello of another protocol_version throws ProtocolError(unsupported_version) before any
+/// other key is read.
 Hello decode_hello(ByteSpan payload);
 Welcome decode_welcome(ByteSpan payload);
 StepRequest decode_step_request(ByteSpan payload);
 StepReply decode_step_reply(ByteSpan payload);
+/// Checks the command, the keys each command takes and their types (PROTOCOL.md §5.3).
 Control decode_control(ByteSpan payload);
 ControlReply decode_control_reply(ByteSpan payload);
 ErrorMessage decode_error(ByteSpan payload);
@@ -58,13 +60,5 @@ Bytes frame(const Message& m) {
 /// Exact payload sizes of the binary step messages [bytes].
 std::size_t step_request_size(std::size_t n_gauge, std::size_t n_two_way);
 std::size_t step_reply_size(std::size_t n_in, std::size_t n_out, std::size_t n_gauge);
-
-/// Physical sanity of a scene: positive g, depth, dp, dt; finite values; levels inside
-/// [-depth, +depth] and strictly increasing; at least one level per line. Throws
-/// ProtocolError(bad_scene) naming the key.
-void validate_scene(const Scene& scene);
-
-/// Throws ProtocolError(non_finite) naming `what[i]` if any value is NaN or infinite.
-void require_finite(std::span<const double> values, const char* what);
 
 }  // namespace wavebroker::protocol

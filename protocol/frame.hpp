@@ -21,7 +21,7 @@
 namespace wavebroker::protocol {
 
 inline constexpr std::array<std::uint8_t, 4> kMagic{0x57, 0x56, 0x42, 0x4B};  // "WVBK"
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;
 inline constexpr std::size_t kHeaderSize = 16;
 /// Default largest payload a receiver accepts: 1 MiB, about 130,000 float64 values.
 inline constexpr std::uint32_t kDefaultMaxPayload = 1u << 20;

@@ -9,7 +9,6 @@
 //   C: control         -> B: control_reply  (any time after welcome)
 //   C: bye             -> B: bye, close     (B may also send bye on shutdown, or error)
 
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -74,6 +73,7 @@ struct Welcome {
   std::string broker;       ///< broker name and version
   nlohmann::json source;    ///< description of the source serving this session
   BoundaryValues initial;   ///< values at scene.t_start, to start the time interpolation
+  std::optional<double> period;  ///< [s] the source's wave period; absent for sources without one
 };
 
 /// Step k: the client is at time t (= t_start + k·dt) and asks for the values at t + dt.
@@ -99,7 +99,8 @@ struct StepReply {
   BoundaryValues values;  ///< values at t + dt of the request
 };
 
-/// control: {"command": "swap_source" | "status" | "shutdown", ...}; see PROTOCOL.md.
+/// control: {"command": "swap_source" | "status" | "shutdown", ...}; see PROTOCOL.md §5.3. The
+/// decoder checks the keys and their types; the body is kept as JSON for the session to act on.
 struct Control {
   nlohmann::json body;
 };

@@ -6,11 +6,14 @@ add_library(wb_server STATIC
   boundary_sampler.cpp
   recorder.cpp
   session_logic.cpp
+  session_control.cpp
+  session_services.cpp
   two_way_coupling.cpp
   scene_plan.cpp
   session.cpp
   broker.cpp
   control_client.cpp
+  cli_input.cpp
 )
 target_include_directories(wb_server PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(wb_server PUBLIC

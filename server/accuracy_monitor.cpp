@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "protocol/rules.hpp"
+
 namespace wavebroker::server {
 namespace {
 
@@ -97,59 +99,42 @@ void AccuracyMonitor::close() {
   open_ = false;
 }
 
-std::string check_summary(const CheckWindow& w) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "t = [%.4g, %.4g] s, h = %.3g m", w.t_begin, w.t_end, w.h);
-  std::string out = buf;
-  for (std::size_t i = 0; i < w.gauges.size(); ++i) {
-    const GaugeCheck& g = w.gauges[i];
-    if (g.samples == 0 && g.non_finite == 0 && w.t_end < g.checks_from) {
-      std::snprintf(buf, sizeof buf, "; WG%zu: checked from t = %.3g s (wave arrival)", i,
-                    g.checks_from);
-      out += buf;
-      continue;
-    }
-    std::snprintf(buf, sizeof buf, "; WG%zu: rms %.3g mm = %.3g h, max %.3g mm = %.3g h, K_D ", i,
-                  1e3 * g.rms_error, g.rms_error / w.h, 1e3 * g.max_error, g.max_error / w.h);
-    out += buf;
-    if (std::isfinite(g.k_d)) {
-      std::snprintf(buf, sizeof buf, "%.3f", g.k_d);
-      out += buf;
-    } else {
-      out += "n/a";  // no complete wave in the window
-    }
-    std::snprintf(buf, sizeof buf, ", drift %+.3g mm", 1e3 * g.mean_error);
-    out += buf;
-    if (g.non_finite) out += ", " + std::to_string(g.non_finite) + " readings not finite";
-  }
-  if (!w.gauges.empty() && std::isfinite(w.reflection_in)) {
-    std::snprintf(buf, sizeof buf, "; reflection at the inlet ~ %.1f %% (estimate)",
-                  100.0 * w.reflection_in);
-    out += buf;
-  }
-  return out;
+GaugeVerdict gauge_verdict(const GaugeCheck& g, const CheckTargets& targets) {
+  GaugeVerdict v;
+  v.k_d = g.k_d;
+  v.rms_over_H = g.samples ? ratio(g.rms_error, g.H_target) : kNaN;
+  v.k_d_pass = v.k_d >= targets.k_d_low && v.k_d <= targets.k_d_high;
+  v.rms_pass = v.rms_over_H <= targets.rms_over_H_max;
+  return v;
 }
 
-std::vector<std::string> check_warnings(const CheckWindow& w) {
+bool GaugeVerdict::pass() const {
+  const bool kd_known = std::isfinite(k_d), rms_known = std::isfinite(rms_over_H);
+  return (kd_known || rms_known) && (!kd_known || k_d_pass) && (!rms_known || rms_pass);
+}
+
+std::vector<std::string> check_lines(const CheckWindow& w, const CheckTargets& targets) {
   std::vector<std::string> out;
-  char buf[160];
+  const auto figure = [](double value, bool pass, const char* format) {
+    if (!std::isfinite(value)) return std::string("n/a");
+    char buf[48];
+    std::snprintf(buf, sizeof buf, format, value);
+    return std::string(buf) + (pass ? " PASS" : " FAIL");
+  };
   for (std::size_t i = 0; i < w.gauges.size(); ++i) {
     const GaugeCheck& g = w.gauges[i];
-    if (g.non_finite) {
-      std::snprintf(buf, sizeof buf, "WG%zu: %llu of %llu readings not finite", i,
-                    static_cast<unsigned long long>(g.non_finite),
-                    static_cast<unsigned long long>(g.non_finite + g.samples));
-      out.emplace_back(buf);
-    }
-    if (g.samples && !(std::isfinite(g.rms_error) && std::isfinite(g.max_error) &&
-                       std::isfinite(g.mean_error))) {
-      std::snprintf(buf, sizeof buf, "WG%zu: error figures are not finite", i);
-      out.emplace_back(buf);
-    } else if (g.samples && g.max_error > w.h) {
-      std::snprintf(buf, sizeof buf, "WG%zu: max |eta - eta_target| = %.3g mm exceeds h = %.3g mm",
-                    i, 1e3 * g.max_error, 1e3 * w.h);
-      out.emplace_back(buf);
-    }
+    if (g.samples == 0 && g.non_finite == 0) continue;  // not started (or nothing measured)
+    const GaugeVerdict v = gauge_verdict(g, targets);
+    char head[96], tail[96];
+    std::snprintf(head, sizeof head, "%s t %.4g-%.4g s: K_D ", protocol::gauge_name(i).c_str(),
+                  w.t_begin, w.t_end);
+    std::snprintf(tail, sizeof tail, " (%.3g-%.3g), RMS ", targets.k_d_low, targets.k_d_high);
+    std::string line = head + figure(v.k_d, v.k_d_pass, "%.3f") + tail +
+                       figure(v.rms_over_H, v.rms_pass, "%.3g H");
+    std::snprintf(tail, sizeof tail, " (<= %.3g H)", targets.rms_over_H_max);
+    line += tail;
+    if (g.non_finite) line += ", " + std::to_string(g.non_finite) + " readings not finite";
+    out.push_back(std::move(line));
   }
   return out;
 }

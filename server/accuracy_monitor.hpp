@@ -15,11 +15,14 @@
 //                eta_WG,in - eta_AWAS,in of eq. 15 relative to the target wave, an estimate of
 //                the reflection coefficient K_R. It is an upper bound rather than a measurement:
 //                any generation error (phase, amplitude, SPH noise) counts as "reflected" too.
-// Errors are also reported relative to the SPH smoothing length h (h = 2 dp by default).
+// The record also keeps the errors' scale, the SPH smoothing length h (h = 2 dp by default).
 // Non-finite measured values (a dry gauge) are counted and left out of every figure.
 // A gauge can be given a start time (set_start; the session uses the wave's arrival,
 // wave_arrival.hpp): its samples before it are ignored, and its window figures stay NaN with
-// samples = 0, which check_warnings does not warn about.
+// samples = 0, and no line is logged for it.
+//
+// Verdict (check_lines, one short log line per gauge and window): each figure against its
+// target (CheckTargets), PASS or FAIL.
 //
 // Call order: construct once per session; add() once per step in time order; when it returns
 // true, last() holds the window just closed. finish() closes a partial window at the end.
@@ -88,9 +91,28 @@ class AccuracyMonitor {
   CheckWindow last_;
 };
 
-/// One log line for a window: "WG0: rms 1.2 mm = 0.06 h, max ..., K_D 0.98, drift +0.1 mm; ...".
-std::string check_summary(const CheckWindow& w);
-/// What is wrong in a window (empty: nothing): errors above h, non-finite readings or figures.
-std::vector<std::string> check_warnings(const CheckWindow& w);
+/// What a window's figures are held against.
+struct CheckTargets {
+  // K_D = H_measured / H_imposed (the paper's figures 3-4) within the band the project set as
+  // its acceptance target for the incident wave along a coupled SPH domain.
+  double k_d_low = 0.95, k_d_high = 1.05;
+  // RMS of eta - eta_target over the target's wave height: the project's target for a measured
+  // record served into SPH, the loosest eta target it set.
+  double rms_over_H_max = 0.10;
+};
+
+/// One gauge's figures against the targets; a figure that cannot be formed (no complete wave,
+/// no samples) is NaN and neither passes nor fails.
+struct GaugeVerdict {
+  double k_d = 0.0, rms_over_H = 0.0;  ///< [-]
+  bool k_d_pass = false, rms_pass = false;
+  bool pass() const;  ///< no figure failed and at least one passed
+};
+GaugeVerdict gauge_verdict(const GaugeCheck& g, const CheckTargets& targets = {});
+
+/// One short line per checked gauge of the window, named as the protocol names it, e.g.
+/// "WG_in t 2.4-3.59 s: K_D 0.982 (0.95-1.05) PASS, RMS 0.031 H (<= 0.1) PASS"; gauges not yet
+/// started get none.
+std::vector<std::string> check_lines(const CheckWindow& w, const CheckTargets& targets = {});
 
 }  // namespace wavebroker::server

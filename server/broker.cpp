@@ -98,7 +98,7 @@ void Broker::accept() {
     logger("broker")->info("session {}: connection from {}", id,
                            pec ? std::string("?") : peer.address().to_string() + ":" + std::to_string(peer.port()));
     SessionConfig cfg;
-    cfg.broker_name = "wavebroker 0.1.0";
+    cfg.broker_name = kBrokerName;
     cfg.default_source = options_.default_source;
     cfg.default_fade_time = options_.default_fade_time;
     cfg.check_window = options_.check_window;
@@ -122,24 +122,24 @@ void Broker::accept() {
 
 nlohmann::json Broker::control(const nlohmann::json& body) {
   const std::string command = body.value("command", "");
-  if (body.contains("session")) {
-    const auto& target = body["session"];
-    const auto it = target.is_number_unsigned() ? sessions_.find(target.get<std::uint64_t>())
-                                                : sessions_.end();
+  if (body.contains("session")) {  // an unsigned integer: the decoder checked it
+    const std::uint64_t target = body["session"].get<std::uint64_t>();
+    const auto it = sessions_.find(target);
     auto session = it == sessions_.end() ? nullptr : it->second.lock();
     if (!session) {
       return {{"command", command}, {"ok", false},
-              {"error", "no open session " + target.dump() + " (see status for the open ones)"}};
+              {"error", "no open session " + std::to_string(target) + " (see status for the open ones)"}};
     }
     return session->control(body);
   }
-  // Broker-wide status: every open session, one line each.
+  // Broker-wide status: the open sessions, one line each, the first kMaxSessionsListed by id.
   nlohmann::json list = nlohmann::json::array();
   for (const auto& [id, weak] : sessions_) {
+    if (list.size() == protocol::kMaxSessionsListed) break;
     if (auto s = weak.lock()) list.push_back(s->summary());
   }
-  return {{"command", command}, {"ok", true}, {"broker", "wavebroker 0.1.0"}, {"port", port_},
-          {"sessions", list}};
+  return {{"command", command}, {"ok", true},          {"broker", kBrokerName}, {"port", port_},
+          {"open_sessions", sessions_.size()}, {"sessions", list}};
 }
 
 void Broker::refuse(tcp::socket socket) {

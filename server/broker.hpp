@@ -20,6 +20,9 @@
 
 namespace wavebroker::server {
 
+/// The broker's name and version, as welcome.broker and status say it.
+inline constexpr const char* kBrokerName = "wavebroker 0.2.0";
+
 struct BrokerOptions {
   std::string bind = "127.0.0.1";
   std::uint16_t port = 50007;         ///< 0: let the system choose (see port())

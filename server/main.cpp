@@ -13,9 +13,11 @@
 #include <CLI/CLI.hpp>
 #include <boost/asio.hpp>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 #include "common/log.hpp"
 #include "server/broker.hpp"
+#include "server/cli_input.hpp"
 #include "server/control_client.hpp"
 #include "wave_sources/sample_table.hpp"
 #include "server/scene_plan.hpp"
@@ -25,20 +27,6 @@
 namespace {
 
 using namespace wavebroker;
-
-/// JSON from text or from @file.
-nlohmann::json json_argument(std::string text, const char* flag) {
-  if (!text.empty() && text.front() == '@') {
-    std::ifstream in(text.substr(1));
-    if (!in) throw InputError(std::string(flag) + ": cannot read " + text.substr(1));
-    text.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    throw InputError(std::string(flag) + ": not a JSON object: " + text);
-  }
-  return j;
-}
 
 std::vector<double> numbers(const std::string& text, char sep, const char* flag) {
   std::vector<double> out;
@@ -50,14 +38,15 @@ std::vector<double> numbers(const std::string& text, char sep, const char* flag)
       out.push_back(std::stod(item, &used));
       if (used != item.size()) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw InputError(std::string(flag) + ": \"" + item + "\" is not a number (in \"" + text + "\")");
+      throw InputError(std::string(flag) + ": " + excerpt(item) + " is not a number (in " + excerpt(text) + ")");
     }
   }
   return out;
 }
 
 int serve(server::BrokerOptions opt, const std::string& source_text, const std::string& port_file) {
-  if (!source_text.empty()) opt.default_source = json_argument(source_text, "--source");
+  if (!source_text.empty()) opt.default_source = server::json_argument(source_text, "--source");
+  server::check_default_source(opt.default_source);
   boost::asio::io_context io;
   server::Broker broker(io, opt);
   if (!port_file.empty()) {
@@ -80,7 +69,7 @@ struct SampleArgs {
 };
 
 int sample(const SampleArgs& a) {
-  const nlohmann::json spec = json_argument(a.spec, "--spec");
+  const nlohmann::json spec = server::json_argument(a.spec, "--spec");
   double depth = a.depth;
   if (depth <= 0.0) {
     if (!spec.contains("depth") || !spec["depth"].is_number()) {
@@ -91,13 +80,19 @@ int sample(const SampleArgs& a) {
   auto source = waves::make_source(spec, depth, a.g, "--spec");
   const auto t = numbers(a.t, ':', "--t");
   if (t.size() != 3 || !(t[2] > 0.0) || t[1] < t[0]) {
-    throw InputError("--t: expected T0:T1:DT with T1 >= T0 and DT > 0, got \"" + a.t + "\"");
+    throw InputError("--t: expected T0:T1:DT with T1 >= T0 and DT > 0, got " + excerpt(a.t));
   }
   waves::SampleGrid grid{numbers(a.x, ',', "--x"), t[0], t[1], t[2],
                          a.z.empty() ? std::vector<double>{} : numbers(a.z, ',', "--z")};
   if (grid.x.empty() || grid.x.size() > 100000) throw InputError("--x: give 1 to 100000 positions");
   for (const auto& w : waves::validity_warnings(source->describe())) std::cerr << "warning: " << w << "\n";
   waves::write_sample_csv(*source, grid, std::cout);
+  const nlohmann::json d = source->describe();
+  if (d.value("kind", "") == "fnpf") {  // what the model did to get there
+    std::cerr << "fnpf: " << d.value("steps", 0) << " steps, " << d.value("laplace_solves", 0)
+              << " Laplace solves, GMRES iterations " << d.value("iterations_per_solve", 0.0)
+              << " a solve on average, at most " << d.value("max_iterations", 0) << "\n";
+  }
   return 0;
 }
 
@@ -113,7 +108,7 @@ int control(const std::string& command, const CtlArgs& a) {
   if (a.session >= 0) body["session"] = static_cast<std::uint64_t>(a.session);
   if (command == "swap_source") {
     if (a.session < 0) throw InputError("ctl swap: --session N is required (see ctl status)");
-    body["source"] = json_argument(a.spec, "--spec");
+    body["source"] = server::json_argument(a.spec, "--spec");
     if (a.fade_time >= 0.0) body["fade_time"] = a.fade_time;
   }
   const nlohmann::json reply = server::send_control(a.host, a.port, body, a.timeout);
@@ -138,8 +133,9 @@ int main(int argc, char** argv) {
   app.add_option("--flush-interval", opt.flush_interval, "seconds between record flushes to disk")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--source", source_text,
-                 "default wave-source spec, JSON text or @file.json, used when a client's hello names "
-                 "none (default: {\"kind\":\"stokes5\",\"H\":0.1,\"T\":1.2,\"ramp_periods\":2})");
+                 "default wave-source spec, JSON text or a file (FILE.json or @FILE.json), used when a "
+                 "client's hello names none; checked at start (default: {\"kind\":\"stokes5\",\"H\":0.1,"
+                 "\"T\":1.2,\"ramp_periods\":2})");
   app.add_option("--fade-time", opt.default_fade_time,
                  "cross-fade seconds of a swap_source that gives none, when neither source has a "
                  "period (default: one period of the new source)")
@@ -165,7 +161,7 @@ int main(int argc, char** argv) {
   SampleArgs sa;
   auto* sample_cmd = app.add_subcommand(
       "sample", "print a wave source as CSV (t,eta,u@z...,w@z...) at one x; empty cells above the surface");
-  sample_cmd->add_option("--spec", sa.spec, "wave-source spec, JSON text or @file.json")->required();
+  sample_cmd->add_option("--spec", sa.spec, "wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
   sample_cmd->add_option("--x", sa.x, "position(s) along the flume [m], X or X1,X2,... (several: a column x follows t)")->capture_default_str();
   sample_cmd->add_option("--t", sa.t, "times T0:T1:DT [s]")->capture_default_str();
   sample_cmd->add_option("--z", sa.z, "levels z1,z2,... [m] up from still water (negatives: --z=-0.2,-0.1 or --z -0.2,-0.1)");
@@ -176,7 +172,7 @@ int main(int argc, char** argv) {
   auto* plan_cmd = app.add_subcommand(
       "plan", "propose an SPH domain, dp, buffers, gauges, wave theory, FNPF grid and coupling step for a "
               "scene, with the estimated particles and run time (JSON on stdout, a summary on stderr)");
-  plan_cmd->add_option("--spec", plan_spec, "scene: JSON text or @file.json (docs/planning.md)")->required();
+  plan_cmd->add_option("--spec", plan_spec, "scene: JSON text or a file (FILE.json or @FILE.json; docs/planning.md)")->required();
 
   CtlArgs ca;
   auto* ctl = app.add_subcommand("ctl", "control a running broker");
@@ -192,7 +188,7 @@ int main(int argc, char** argv) {
   auto* ctl_swap = ctl->add_subcommand("swap", "swap a session's wave source, cross-faded");
   common(ctl_swap);
   ctl_swap->add_option("--session", ca.session, "session id (see ctl status)")->required();
-  ctl_swap->add_option("--spec", ca.spec, "new wave-source spec, JSON text or @file.json")->required();
+  ctl_swap->add_option("--spec", ca.spec, "new wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
   ctl_swap->add_option("--fade-time", ca.fade_time, "cross-fade seconds (default: one period)");
   auto* ctl_shutdown = ctl->add_subcommand("shutdown", "stop the broker (every session gets bye)");
   common(ctl_shutdown);
@@ -202,7 +198,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(parse_log_level(log_level));
     if (*sample_cmd) return sample(sa);
     if (*plan_cmd) {
-      const nlohmann::json plan = server::plan_scene(json_argument(plan_spec, "--spec"));
+      const nlohmann::json plan = server::plan_scene(server::json_argument(plan_spec, "--spec"));
       std::cout << plan.dump(2) << "\n";
       std::cerr << server::plan_summary(plan);
       return 0;
@@ -212,7 +208,7 @@ int main(int argc, char** argv) {
     if (*ctl_shutdown) return control("shutdown", ca);
     return serve(opt, source_text, port_file);
   } catch (const std::exception& e) {
-    logger("broker")->critical("{}", e.what());
+    logger("broker")->critical("{}", user_message(e, "starting up"));
     return 1;
   }
 }

@@ -8,6 +8,7 @@
 
 #include "common/input_error.hpp"
 #include "protocol/frame.hpp"
+#include "protocol/rules.hpp"
 
 namespace wavebroker::server {
 namespace {
@@ -40,10 +41,24 @@ void string_attribute(H5::H5Object& obj, const std::string& name, const std::str
   attr.write(type, value);
 }
 
-void fixed_vector(H5::Group& g, const std::string& name, const std::vector<double>& v) {
+void units(H5::H5Object& obj, const char* value) { string_attribute(obj, "units", value); }
+
+void string_array_attribute(H5::H5Object& obj, const std::string& name,
+                            const std::vector<std::string>& values) {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  const hsize_t dims[1] = {values.size()};
+  H5::Attribute attr = obj.createAttribute(name, type, H5::DataSpace(1, dims));
+  std::vector<const char*> ptrs;
+  for (const auto& v : values) ptrs.push_back(v.c_str());
+  if (!ptrs.empty()) attr.write(type, ptrs.data());
+}
+
+H5::DataSet fixed_vector(H5::Group& g, const std::string& name, const std::vector<double>& v) {
   const hsize_t dims[1] = {v.size()};
   H5::DataSet ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
   if (!v.empty()) ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
+  units(ds, "m");
+  return ds;
 }
 
 std::string utc_now() {
@@ -66,7 +81,8 @@ std::string group_name(std::uint64_t id) {
 // ---- RecordColumn ------------------------------------------------------------------------
 
 template <class T>
-RecordColumn<T>::RecordColumn(H5::Group& group, const std::string& name, std::size_t width)
+RecordColumn<T>::RecordColumn(H5::Group& group, const std::string& name, std::size_t width,
+                              const char* unit)
     : width_(width), row_values_(std::max<std::size_t>(width, 1)) {
   const int rank = width == 0 ? 1 : 2;
   const hsize_t dims[2] = {0, width};
@@ -75,6 +91,7 @@ RecordColumn<T>::RecordColumn(H5::Group& group, const std::string& name, std::si
   H5::DSetCreatPropList props;
   props.setChunk(rank, chunk);
   dataset_ = group.createDataSet(name, h5_type<T>(), H5::DataSpace(rank, dims, max_dims), props);
+  units(dataset_, unit);
 }
 
 template <class T>
@@ -116,11 +133,12 @@ struct SessionRecord::Checks {
 
   Checks(H5::Group& parent, std::size_t n)
       : group(parent.createGroup("checks")),
-        t_begin(group, "t_begin", 0), t_end(group, "t_end", 0), reflection_in(group, "reflection_in", 0),
-        samples(group, "samples", n), non_finite(group, "non_finite", n),
-        rms_error(group, "rms_error", n), max_error(group, "max_error", n),
-        mean_error(group, "mean_error", n), rms_target(group, "rms_target", n),
-        H_measured(group, "H_measured", n), H_target(group, "H_target", n), k_d(group, "k_d", n) {}
+        t_begin(group, "t_begin", 0, "s"), t_end(group, "t_end", 0, "s"),
+        reflection_in(group, "reflection_in", 0, "1"), samples(group, "samples", n, "1"),
+        non_finite(group, "non_finite", n, "1"), rms_error(group, "rms_error", n, "m"),
+        max_error(group, "max_error", n, "m"), mean_error(group, "mean_error", n, "m"),
+        rms_target(group, "rms_target", n, "m"), H_measured(group, "H_measured", n, "m"),
+        H_target(group, "H_target", n, "m"), k_d(group, "k_d", n, "1") {}
 
   template <class T, class Field>
   void push(RecordColumn<T>& column, const CheckWindow& w, Field field, std::vector<T>& row) {
@@ -159,13 +177,13 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
       n_two_way_(hello.scene.two_way_x.size()),
       n_in_(hello.scene.inlet.z.size()),
       n_out_(hello.scene.outlet.z.size()),
-      step_(group_, "step", 0),
-      flags_(group_, "flags", 0),
-      t_(group_, "t", 0),
-      dt_(group_, "dt", 0),
-      t_end_(group_, "t_end", 0),
-      wall_time_(group_, "wall_time", 0),
-      eta_in_(group_, "eta_in", 0) {
+      step_(group_, "step", 0, "1"),
+      flags_(group_, "flags", 0, "1"),
+      t_(group_, "t", 0, "s"),
+      dt_(group_, "dt", 0, "s"),
+      t_end_(group_, "t_end", 0, "s"),
+      wall_time_(group_, "wall_time", 0, "s"),
+      eta_in_(group_, "eta_in", 0, "m") {
   string_attribute(group_, "client_name", hello.client_name);
   string_attribute(group_, "source", source.dump());
   string_attribute(group_, "started", utc_now());
@@ -176,22 +194,26 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
   string_attribute(group_, "scene", scene.dump());
   fixed_vector(group_, "inlet_z", s.inlet.z);
   fixed_vector(group_, "outlet_z", s.outlet.z);
-  fixed_vector(group_, "gauge_x", s.gauge_x);
+  H5::DataSet gauges = fixed_vector(group_, "gauge_x", s.gauge_x);
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < s.gauge_x.size(); ++i) names.push_back(protocol::gauge_name(i));
+  string_array_attribute(gauges, "names", names);
   fixed_vector(group_, "two_way_x", s.two_way_x);
-  auto column = [this](const char* name, std::size_t width) {
-    return width == 0 ? nullptr : std::make_unique<RecordColumn<double>>(group_, name, width);
+  auto column = [this](const char* name, std::size_t width, const char* unit) {
+    return width == 0 ? nullptr : std::make_unique<RecordColumn<double>>(group_, name, width, unit);
   };
-  eta_gauge_ = column("eta_gauge", n_gauge_);
-  eta_target_ = column("eta_target", n_gauge_);
-  eta_two_way_ = column("eta_two_way", n_two_way_);
-  u_in_ = column("u_in", n_in_);
-  u_out_ = column("u_out", n_out_);
+  eta_gauge_ = column("eta_gauge", n_gauge_, "m");
+  eta_target_ = column("eta_target", n_gauge_, "m");
+  eta_two_way_ = column("eta_two_way", n_two_way_, "m");
+  u_in_ = column("u_in", n_in_, "m/s");
+  u_out_ = column("u_out", n_out_, "m/s");
 
   H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
   const hsize_t dims[1] = {0}, max_dims[1] = {H5S_UNLIMITED}, chunk[1] = {64};
   H5::DSetCreatPropList props;
   props.setChunk(1, chunk);
   events_ = group_.createDataSet("events", str, H5::DataSpace(1, dims, max_dims), props);
+  units(events_, "");  // text
 }
 
 SessionRecord::~SessionRecord() = default;
@@ -201,8 +223,8 @@ void SessionRecord::open_absorption(double gain) {
     H5::Attribute a = group_.createAttribute("absorption_gain", H5::PredType::NATIVE_DOUBLE,
                                              H5::DataSpace(H5S_SCALAR));
     a.write(H5::PredType::NATIVE_DOUBLE, &gain);
-    du_in_ = std::make_unique<RecordColumn<double>>(group_, "du_in", 0);
-    du_out_ = std::make_unique<RecordColumn<double>>(group_, "du_out", 0);
+    du_in_ = std::make_unique<RecordColumn<double>>(group_, "du_in", 0, "m/s");
+    du_out_ = std::make_unique<RecordColumn<double>>(group_, "du_out", 0, "m/s");
   });
 }
 
@@ -242,8 +264,8 @@ void SessionRecord::add_step(const protocol::StepRequest& request,
 }
 
 void SessionRecord::add_event(double t, const std::string& text) {
-  char prefix[48];
-  std::snprintf(prefix, sizeof prefix, "t=%.6f ", t);
+  char prefix[40];
+  std::snprintf(prefix, sizeof prefix, "t=%.9g ", t);  // [s] to 1 ns at 1 s, round-off cut off
   pending_events_.push_back(prefix + text);
 }
 

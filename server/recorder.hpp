@@ -1,8 +1,9 @@
 #pragma once
 // HDF5 record of everything a session exchanges, one group per session:
 //
-//   /session_000001            attributes: client_name, hello (JSON), source (JSON), started
-//     inlet_z, outlet_z, gauge_x, two_way_x         fixed 1-D [m]
+//   /session_000001            attributes: client_name, scene (JSON), source (JSON), started
+//     inlet_z, outlet_z, gauge_x, two_way_x         fixed 1-D [m]; gauge_x has the attribute
+//                                                   names (WG_in, WG_out, G1, ...)
 //     step [u64], t, dt, t_end [s], flags [u32], wall_time [s since session start]   N rows
 //     eta_gauge, eta_two_way, eta_target [m], u_in, u_out [m/s], eta_in [m]          N x n rows
 //     events                                        variable-length strings ("t=1.2 swap ...")
@@ -13,7 +14,7 @@
 //       samples, non_finite [u64], rms_error, max_error, mean_error, rms_target,
 //       H_measured, H_target [m], k_d [-]                                             M x n_gauge
 //
-// Rows are buffered in memory and written in batches by flush(), which ends with H5Fflush; between
+// Every dataset has a "units" attribute (docs/recording.md). Rows are buffered in memory and written in batches by flush(), which ends with H5Fflush; between
 // flushes no HDF5 call touches the file, so a broker killed at any moment leaves a readable file
 // holding everything up to the last flush (the broker flushes every --flush-interval seconds, at
 // session end and at shutdown). Not thread-safe: the broker runs it on its single I/O thread.
@@ -44,7 +45,8 @@ class RecordError : public std::runtime_error {
 template <class T>
 class RecordColumn {
  public:
-  RecordColumn(H5::Group& group, const std::string& name, std::size_t width);
+  /// `units`: the dataset's "units" attribute (SI; "1" for counts and ratios).
+  RecordColumn(H5::Group& group, const std::string& name, std::size_t width, const char* units);
   void push(const std::vector<T>& row);  ///< row.size() must equal width
   void push(T value) { pending_.push_back(value); }
   void write();                          ///< appends the pending rows to the dataset

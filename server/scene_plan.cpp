@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include <fmt/format.h>
+
 #include "common/input_error.hpp"
 #include "common/json_fields.hpp"
 #include "wave_theory/dispersion.hpp"
@@ -78,9 +80,9 @@ nlohmann::json plan_scene(const nlohmann::json& spec, double g) {
           {{"kind", kind}, {"H", H}, {"wavelength", L}, {"depth", d}});
       if (warnings.empty() || std::string(kind) == "streamfunction") {
         theory = {{"kind", kind},
-                  {"why", std::string("the cheapest theory without a validity warning (Ursell ") +
-                              std::to_string(H * L * L / (d * d * d)).substr(0, 5) + ", H/H_max " +
-                              std::to_string(H / waves::highest_wave(L, d)).substr(0, 5) + ")"},
+                  {"why", fmt::format("the cheapest theory without a validity warning (Ursell {:.3g}, "
+                                      "H/H_max {:.3g})", H * L * L / (d * d * d),
+                                      H / waves::highest_wave(L, d))},
                   {"cheaper_rejected", rejected}};
         break;
       }

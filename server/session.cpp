@@ -22,7 +22,7 @@ void Session::start() {
   error_code ec;
   socket_.set_option(asio::ip::tcp::no_delay(true), ec);
   if (ec) logger("session")->warn("session {}: TCP_NODELAY not set: {}", id(), ec.message());
-  last_frame_ = std::chrono::steady_clock::now();
+  connected_ = last_frame_ = std::chrono::steady_clock::now();
   arm_timer(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(limit())));
   read_header();
@@ -43,7 +43,9 @@ void Session::arm_timer(std::chrono::steady_clock::duration after) {
 void Session::on_timer() {
   const auto allowed = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(limit()));
-  const auto deadline = last_frame_ + allowed;
+  // The hello deadline counts from the connection, whatever else came meanwhile (a control
+  // connection's status requests too); once ready, from the last frame.
+  const auto deadline = (logic_->ready() ? last_frame_ : connected_) + allowed;
   const auto now = std::chrono::steady_clock::now();
   if (now < deadline) {
     arm_timer(deadline - now);  // a frame came in meanwhile: wait for the rest
@@ -71,8 +73,9 @@ void Session::on_header(const error_code& ec, std::size_t n) {
       logger("session")->warn("session {}: client disconnected without bye (at step {})", id(),
                               logic_->next_step());
     } else if (ec == asio::error::eof) {
-      logger("session")->warn("session {}: stream ended inside a frame header ({} of {} bytes)",
-                              id(), n, protocol::kHeaderSize);
+      truncated("frame header: the stream ended after " + std::to_string(n) + " of " +
+                std::to_string(protocol::kHeaderSize) + " bytes");
+      return;
     } else if (ec != asio::error::operation_aborted) {
       logger("session")->warn("session {}: read failed: {}", id(), ec.message());
     }
@@ -85,7 +88,14 @@ void Session::on_header(const error_code& ec, std::size_t n) {
     apply(logic_->on_protocol_error(e));
     return;
   }
-  payload_.resize(header_.length);  // length already checked against max_payload
+  try {
+    payload_.resize(header_.length);  // length already checked against max_payload
+  } catch (const std::bad_alloc&) {
+    apply(logic_->on_protocol_error(protocol::ProtocolError(
+        protocol::ErrorCode::internal, "out of memory for a " + std::to_string(header_.length) +
+                                           "-byte payload; try again later")));
+    return;
+  }
   asio::async_read(socket_, asio::buffer(payload_),
                    [self = shared_from_this()](const error_code& ec, std::size_t n) {
                      self->on_payload(ec, n);
@@ -94,11 +104,15 @@ void Session::on_header(const error_code& ec, std::size_t n) {
 
 void Session::on_payload(const error_code& ec, std::size_t n) {
   if (closed_) return;
+  if (ec == asio::error::eof) {
+    truncated(std::string(protocol::message_name(header_.type)) + ": the stream ended after " +
+              std::to_string(n) + " of the " + std::to_string(header_.length) + " payload bytes");
+    return;
+  }
   if (ec) {
-    logger("session")->warn("session {}: stream ended inside a {} payload ({} of {} bytes): {}",
-                            id(), protocol::message_name(header_.type), n, header_.length,
-                            ec.message());
-    close("truncated frame");
+    logger("session")->warn("session {}: reading a {} payload failed ({} of {} bytes): {}", id(),
+                            protocol::message_name(header_.type), n, header_.length, ec.message());
+    close("read failed");
     return;
   }
   Outcome outcome;
@@ -156,6 +170,12 @@ void Session::write_next() {
                         self->read_header();
                       }
                     });
+}
+
+// The peer ended its stream inside a frame (PROTOCOL.md §3): an error frame goes out on the half
+// that is still open, then the connection closes. A peer that closed both halves does not see it.
+void Session::truncated(const std::string& what) {
+  apply(logic_->on_protocol_error(protocol::ProtocolError(protocol::ErrorCode::truncated, what)));
 }
 
 void Session::shutdown() {

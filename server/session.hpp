@@ -1,8 +1,9 @@
 #pragma once
 // One client connection, served asynchronously on the broker's io_context (Asio chat-server
 // shape): read a 16-byte header, validate it, read exactly its payload, hand the frame to
-// SessionLogic, queue the reply. One write in flight at a time. A silent session is closed by a
-// deadline timer that is armed once and re-armed only when it fires early (each frame just
+// SessionLogic, queue the reply. One write in flight at a time. A connection without hello is
+// closed hello_timeout after it connected; a ready session idle_timeout after its last frame, by
+// a deadline timer that is armed once and re-armed only when it fires early (each frame just
 // stamps the time it arrived), so the per-step path does no timer work. Handlers check
 // error_code first and never throw.
 
@@ -23,7 +24,7 @@
 namespace wavebroker::server {
 
 struct SessionLimits {
-  double hello_timeout = 10.0;  ///< [s] from accept to hello
+  double hello_timeout = 10.0;  ///< [s] from accept to hello, whatever else arrives meanwhile
   double idle_timeout = 60.0;   ///< [s] between two frames once the session is ready
   std::uint32_t max_payload = protocol::kDefaultMaxPayload;
 };
@@ -57,6 +58,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void on_timer();
   double limit() const;
   void close(const char* why);
+  void truncated(const std::string& what);
 
   boost::asio::ip::tcp::socket socket_;
   boost::asio::steady_timer timer_;
@@ -68,7 +70,7 @@ class Session : public std::enable_shared_from_this<Session> {
   protocol::FrameHeader header_{};
   std::vector<std::uint8_t> payload_;
   std::deque<protocol::Bytes> write_queue_;
-  std::chrono::steady_clock::time_point last_frame_;
+  std::chrono::steady_clock::time_point connected_, last_frame_;
   bool close_after_write_ = false;
   bool read_paused_ = false;  ///< next read waits until the write queue drains
   bool closed_ = false;

@@ -1,20 +1,18 @@
+// SessionLogic: hello, steps, bye, errors and the end of a session (PROTOCOL.md §8).
 #include "server/session_logic.hpp"
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
-#include "common/json_fields.hpp"
 #include "common/log.hpp"
+#include "protocol/rules.hpp"
 #include "server/accuracy_monitor.hpp"
-#include "server/wave_arrival.hpp"
 #include "server/active_absorption.hpp"
 #include "server/boundary_sampler.hpp"
 #include "server/recorder.hpp"
 #include "server/two_way_coupling.hpp"
-#include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
 #include "wave_sources/validity.hpp"
 
@@ -25,17 +23,6 @@ using protocol::ErrorCode;
 using protocol::MessageType;
 using protocol::ProtocolError;
 
-std::string str(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
-// |a - b| <= 1e-9 max(1, |a|): times accumulate round-off over many steps (PROTOCOL.md).
-bool same_time(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
-}
-
 // A source that produces NaN or infinity is the broker's failure (internal), not the client's.
 void require_finite_source(const protocol::BoundaryValues& v) {
   bool finite = std::isfinite(v.eta_in);
@@ -43,32 +30,32 @@ void require_finite_source(const protocol::BoundaryValues& v) {
     for (double x : *values) finite = finite && std::isfinite(x);
   }
   if (!finite) {
-    throw std::runtime_error("the wave source produced a non-finite value at t = " + str(v.t) + " s");
+    throw std::runtime_error("the wave source produced a non-finite value at t = " + number_text(v.t) + " s");
   }
 }
 
-// The source's description plus the validity advice for it, each piece of advice logged.
+}  // namespace
+
+waves::WaveSourcePtr make_session_source(const nlohmann::json& spec, const protocol::Scene& scene,
+                                         const std::string& path) {
+  if (spec.is_object() && spec.contains("depth")) {
+    throw InputError(path + ".depth: not allowed: the source's depth is hello.scene.depth");
+  }
+  return waves::make_source(spec, scene.depth, scene.g, path);
+}
+
 nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint64_t id) {
   nlohmann::json d = source.describe();
   const auto warnings = waves::validity_warnings(d);
   for (const auto& w : warnings) logger("session")->warn("session {}: source: {}", id, w);
   if (!warnings.empty()) d["warnings"] = warnings;
+  const std::size_t size = d.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).size();
+  if (size > protocol::kMaxDescription) {
+    throw InputError("the source's description has " + std::to_string(size) + " bytes, more than the " +
+                     std::to_string(protocol::kMaxDescription) + " a welcome may carry");
+  }
   return d;
 }
-
-// With absorption a NaN gauge reading means "no water at the gauge" and is let through (the
-// correction skips it); infinity is never a reading.
-void require_no_infinity(const std::vector<double>& values, const char* what) {
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (std::isinf(values[i])) {
-      throw ProtocolError(protocol::ErrorCode::non_finite,
-                          std::string(what) + "[" + std::to_string(i) + "] is " + str(values[i]) +
-                              " (NaN marks a missing reading; infinity is not allowed)");
-    }
-  }
-}
-
-}  // namespace
 
 SessionLogic::SessionLogic(std::uint64_t session_id, SessionConfig config)
     : id_(session_id), config_(std::move(config)), started_(std::chrono::steady_clock::now()) {}
@@ -84,17 +71,15 @@ Outcome SessionLogic::on_frame(const protocol::FrameHeader& header, protocol::By
   } catch (const InputError& e) {
     return fail(ErrorCode::bad_payload, e.what());
   } catch (const std::exception& e) {
-    logger("session")->error("session {}: internal error: {}", id_, e.what());
-    return fail(ErrorCode::internal, std::string("broker internal error: ") + e.what());
+    const std::string text = user_message(e, std::string("serving a ") + protocol::message_name(header.type));
+    logger("session")->error("session {}: internal error: {}", id_, text);
+    return fail(ErrorCode::internal, "broker internal error: " + text);
   }
 }
 
 Outcome SessionLogic::handle(const protocol::FrameHeader& header, protocol::ByteSpan payload) {
-  const bool hello = header.type == MessageType::hello;
-  if (state_ == State::awaiting_hello && !hello && header.type != MessageType::bye &&
-      header.type != MessageType::control) {
-    return fail(ErrorCode::bad_state, std::string(protocol::message_name(header.type)) +
-                                          " before hello: a session starts with a hello");
+  if (state_ == State::awaiting_hello && header.type == MessageType::step_request) {
+    return fail(ErrorCode::bad_state, "step_request before hello: a session starts with a hello");
   }
   switch (header.type) {
     case MessageType::hello:
@@ -108,30 +93,31 @@ Outcome SessionLogic::handle(const protocol::FrameHeader& header, protocol::Byte
     case MessageType::control_reply:
       return fail(ErrorCode::bad_state, std::string(protocol::message_name(header.type)) +
                                             " is sent by the broker, not to it");
-    case MessageType::error: {
-      const auto e = protocol::decode_error(payload);
-      logger("session")->warn("session {}: client reported error {}: {}", id_,
-                              protocol::error_name(e.code), e.message);
-      finish("client sent an error");
-      return {{}, After::close};
-    }
+    case MessageType::error: return on_client_error(payload);
   }
   return fail(ErrorCode::unknown_type, "unhandled message type");
 }
 
+Outcome SessionLogic::on_client_error(protocol::ByteSpan payload) {
+  // Answered with nothing, readable or not (PROTOCOL.md §5.5): the client closes after it.
+  try {
+    const auto e = protocol::decode_error(payload);
+    logger("session")->warn("session {}: client reported error {}: {}", id_,
+                            protocol::error_name(e.code), excerpt(e.message, 256));
+  } catch (const ProtocolError& e) {
+    logger("session")->warn("session {}: client sent an unreadable error frame: {}", id_, e.what());
+  }
+  finish("client sent an error");
+  return {{}, After::close};
+}
+
 Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
   hello_ = protocol::decode_hello(payload);
-  if (hello_.protocol_version != protocol::kProtocolVersion) {
-    return fail(ErrorCode::unsupported_version,
-                "hello.protocol_version " + std::to_string(hello_.protocol_version) +
-                    " not supported (this broker speaks version " +
-                    std::to_string(protocol::kProtocolVersion) + ")");
-  }
   protocol::validate_scene(hello_.scene);
-  const nlohmann::json& spec = hello_.source.is_null() ? config_.default_source : hello_.source;
+  const bool given = !hello_.source.is_null();
   try {
-    source_ = waves::make_source(spec, hello_.scene.depth, hello_.scene.g,
-                                 hello_.source.is_null() ? "default source" : "hello.source");
+    source_ = make_session_source(given ? hello_.source : config_.default_source, hello_.scene,
+                                  given ? "hello.source" : "the broker's default source");
   } catch (const InputError& e) {
     return fail(ErrorCode::bad_source, e.what());
   }
@@ -140,88 +126,43 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
     if (!attach_two_way(*source_)) {
       return fail(ErrorCode::bad_scene,
                   "hello.scene.two_way: two-way coupling blends the SPH surface into the bundled "
-                  "FNPF model, so it needs the \"fnpf\" source, not " + source_->describe().value("kind", std::string("?")));
+                  "FNPF model, so it needs the \"fnpf\" source, not " +
+                      source_->describe().value("kind", std::string("?")));
     }
   }
   t_next_ = hello_.scene.t_start;
+  dt_last_ = hello_.scene.dt_coupling;
   source_->advance_to(t_next_);
-  bool clamped = false;
+  protocol::Welcome w;
+  try {
+    w = welcome();
+  } catch (const InputError& e) {
+    return fail(ErrorCode::bad_source, e.what());
+  }
+  if (config_.recorder) record_ = &config_.recorder->open_session(id_, hello_, w.source);
+  eta_target_now_ = w.initial.eta_target;
+  start_services();
+  state_ = State::ready;
+  const protocol::Scene& s = hello_.scene;
+  logger("session")->info("session {}: hello from {}: d = {} m, dp = {} m, dt_c = {} s, {} inlet / "
+                          "{} outlet levels, {} gauges, {} two-way samples; source {}",
+                          id_, excerpt(hello_.client_name), s.depth, s.dp, s.dt_coupling,
+                          s.inlet.z.size(), s.outlet.z.size(), s.gauge_x.size(), s.two_way_x.size(),
+                          w.source.dump());
+  return {{protocol::frame(w)}, After::keep_open};
+}
+
+protocol::Welcome SessionLogic::welcome() {
   protocol::Welcome w;
   w.session_id = id_;
   w.protocol_version = protocol::kProtocolVersion;
   w.broker = config_.broker_name;
   w.source = described_with_advice(*source_, id_);
+  w.period = source_->period();
+  bool clamped = false;
   w.initial = sample_boundaries(*source_, hello_.scene, t_next_, clamped);
   require_finite_source(w.initial);
-  if (config_.recorder) record_ = &config_.recorder->open_session(id_, hello_, w.source);
-  eta_target_now_ = w.initial.eta_target;
-  start_absorption_and_checks(w.source);
-  state_ = State::ready;
-  logger("session")->info("session {}: hello from \"{}\": d = {} m, dp = {} m, dt_c = {} s, "
-                          "{} inlet / {} outlet levels, {} gauges, {} two-way samples; source {}",
-                          id_, hello_.client_name, hello_.scene.depth, hello_.scene.dp,
-                          hello_.scene.dt_coupling, hello_.scene.inlet.z.size(),
-                          hello_.scene.outlet.z.size(), hello_.scene.gauge_x.size(),
-                          hello_.scene.two_way_x.size(), w.source.dump());
-  return {{protocol::frame(w)}, After::keep_open};
-}
-
-bool SessionLogic::attach_two_way(waves::WaveSource& source) {
-  auto* fnpf = dynamic_cast<waves::fnpf::FnpfSource*>(&source);
-  if (!fnpf) return false;
-  two_way_->attach(*fnpf);
-  if (fnpf->model().settings().smoothing.points == 0) {
-    logger("session")->warn("session {}: two-way coupling into an fnpf source without \"smoothing\": "
-                            "the blended SPH surface carries particle noise at the grid scale, which "
-                            "can break the model; add \"smoothing\": {{\"points\": 13, \"order\": "
-                            "10, \"every\": 1}}", id_);
-  }
-  const protocol::TwoWaySettings& t = *hello_.scene.two_way;
-  logger("session")->info("session {}: two-way coupling (eqs. 17-18): eta_SPH at {} positions "
-                          "nudged in over [{}, {}] m (tau {} s), relaxation width {} m, mask [{}, {}] m",
-                          id_, hello_.scene.two_way_x.size(), hello_.scene.two_way_x.front(),
-                          hello_.scene.two_way_x.back(), kTwoWayRelaxTime, t.relax_width,
-                          t.mask_begin, t.mask_end);
-  return true;
-}
-
-void SessionLogic::start_absorption_and_checks(const nlohmann::json& source_description) {
-  const protocol::Scene& s = hello_.scene;
-  if (s.absorption) {
-    absorption_ = std::make_unique<ActiveAbsorption>(s.g, s.depth, s.outlet.x >= s.inlet.x ? +1 : -1);
-    if (record_) record_->open_absorption(absorption_->gain());
-    logger("session")->info("session {}: active absorption (eqs. 15-16) at WG_in and WG_out, "
-                            "G = sqrt(g/d) = {:.4g} 1/s, from the end of the source's ramp",
-                            id_, absorption_->gain());
-  }
-  if (!s.gauge_x.empty()) {
-    double window = config_.check_window;
-    if (!(window > 0.0)) {
-      const double period = source_period(source_description);
-      window = period > 0.0 ? period : 1.0;
-    }
-    checks_ = std::make_unique<AccuracyMonitor>(s.gauge_x.size(), window,
-                                                config_.check_h_over_dp * s.dp);
-    const std::vector<double> from = check_start_times(*source_, source_description, s, window);
-    for (std::size_t i = 0; i < from.size(); ++i) checks_->set_start(i, from[i]);
-    logger("session")->info("session {}: accuracy checks every {:.4g} s, each gauge from the "
-                            "wave's arrival: t = {} s (ramp, group velocity, one window)",
-                            id_, window, nlohmann::json(from).dump());
-    if (record_) record_->open_checks(window, checks_->h());
-  }
-}
-
-void SessionLogic::report_checks() {
-  const CheckWindow& w = checks_->last();
-  if (record_) record_->add_check(w);
-  const auto warnings = check_warnings(w);
-  if (warnings.empty()) {
-    logger("checks")->info("session {}: {}", id_, check_summary(w));
-    return;
-  }
-  std::string text;
-  for (const auto& x : warnings) text += (text.empty() ? "" : "; ") + x;
-  logger("checks")->warn("session {}: {} -- {}", id_, text, check_summary(w));
+  return w;
 }
 
 void SessionLogic::advance_source(double t) {
@@ -236,43 +177,8 @@ void SessionLogic::advance_source(double t) {
 
 Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   const protocol::StepRequest req = protocol::decode_step_request(payload);
-  if (req.step != next_step_) {
-    return fail(ErrorCode::step_out_of_order, "step_request.step = " + std::to_string(req.step) +
-                                                  ", expected " + std::to_string(next_step_));
-  }
-  if (!std::isfinite(req.t) || !std::isfinite(req.dt)) {
-    return fail(ErrorCode::non_finite, "step_request " + std::to_string(req.step) +
-                                           ": t or dt is not finite");
-  }
-  if (!(req.dt > 0.0)) {
-    return fail(ErrorCode::step_out_of_order, "step_request " + std::to_string(req.step) +
-                                                  ": dt = " + str(req.dt) + " s must be positive");
-  }
-  if (!same_time(req.t, t_next_)) {
-    return fail(ErrorCode::step_out_of_order, "step_request " + std::to_string(req.step) +
-                                                  ": t = " + str(req.t) + " s, expected " +
-                                                  str(t_next_) + " s (previous t + dt)");
-  }
-  if (req.eta_gauge.size() != hello_.scene.gauge_x.size() ||
-      req.eta_two_way.size() != hello_.scene.two_way_x.size()) {
-    return fail(ErrorCode::wrong_length,
-                "step_request " + std::to_string(req.step) + ": " +
-                    std::to_string(req.eta_gauge.size()) + " gauge and " +
-                    std::to_string(req.eta_two_way.size()) + " two-way values, hello declared " +
-                    std::to_string(hello_.scene.gauge_x.size()) + " and " +
-                    std::to_string(hello_.scene.two_way_x.size()));
-  }
-  if (absorption_) {
-    require_no_infinity(req.eta_gauge, "step_request.eta_gauge");
-  } else {
-    protocol::require_finite(req.eta_gauge, "step_request.eta_gauge");
-  }
-  if (two_way_) {
-    require_no_infinity(req.eta_two_way, "step_request.eta_two_way");  // NaN: no water there
-  } else {
-    protocol::require_finite(req.eta_two_way, "step_request.eta_two_way");
-  }
-
+  protocol::check_step(req, {next_step_, t_next_, dt_last_, absorption_ != nullptr, two_way_ != nullptr},
+                       hello_.scene);
   const double t_end = req.t + req.dt;
   if (two_way_) two_way_->sample(req.t, req.eta_two_way);
   advance_source(t_end);
@@ -304,136 +210,14 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   }
   ++next_step_;
   t_next_ = t_end;
+  dt_last_ = req.dt;
   return {{protocol::frame(reply)}, After::keep_open};
-}
-
-Outcome SessionLogic::on_control(protocol::ByteSpan payload) {
-  const protocol::Control c = protocol::decode_control(payload);
-  const std::string command = c.body.at("command").get<std::string>();
-  if (command == "shutdown") {
-    logger("session")->warn("session {}: {} asked the broker to shut down", id_,
-                          ready() ? "client \"" + hello_.client_name + "\"" : std::string("a control connection"));
-    if (record_) record_->add_event(t_next_, "shutdown requested by the client");
-    finish("client asked for shutdown");
-    // This session's bye goes out now, after its control_reply; the others get theirs from the
-    // broker's shutdown.
-    const protocol::ControlReply reply{{{"command", "shutdown"}, {"ok", true}}};
-    return {{protocol::frame(reply), protocol::frame(protocol::Bye{"shutdown"})},
-            After::shutdown_broker};
-  }
-  const bool for_other = c.body.contains("session") &&
-                         !(c.body["session"].is_number_unsigned() && c.body["session"] == id_ && ready());
-  nlohmann::json reply;
-  if (for_other || (!ready() && command == "status")) {
-    reply = config_.broker_control
-                ? config_.broker_control(c.body)
-                : nlohmann::json{{"command", command}, {"ok", false}, {"error", "no broker to ask"}};
-  } else {
-    reply = local_control(c.body);
-  }
-  return {{protocol::frame(protocol::ControlReply{reply})}};
-}
-
-nlohmann::json SessionLogic::local_control(const nlohmann::json& body) {
-  const std::string command = body.value("command", "");
-  if (!ready()) {
-    return {{"command", command}, {"ok", false},
-            {"error", "session " + std::to_string(id_) + " has not said hello: send hello first, "
-                      "or name a running session with \"session\""}};
-  }
-  if (command == "status") return status();
-  if (command == "swap_source") return swap_source(body);
-  return {{"command", command}, {"ok", false}, {"error", "not a per-session command"}};
-}
-
-nlohmann::json SessionLogic::summary() const {
-  return {{"session_id", id_},
-          {"client_name", hello_.client_name},
-          {"ready", ready()},
-          {"step", next_step_},
-          {"t", t_next_},
-          {"source", source_ ? source_->describe().value("kind", "?") : "none"}};
-}
-
-nlohmann::json SessionLogic::status() const {
-  nlohmann::json reply = {{"command", "status"},
-                          {"ok", true},
-                          {"session_id", id_},
-                          {"step", next_step_},
-                          {"t", t_next_},
-                          {"source", source_->describe()},
-                          {"sessions", config_.live_sessions ? config_.live_sessions() : 1}};
-  if (absorption_) {
-    reply["absorption"] = {{"gain_per_s", absorption_->gain()},
-                           {"corrected_steps", absorption_->corrected_steps()},
-                           {"skipped_non_finite", absorption_->skipped_non_finite()}};
-  }
-  if (two_way_) {
-    reply["two_way"] = {{"blends", two_way_->stats().blends},
-                        {"skipped", two_way_->stats().skipped},
-                        {"largest_change", two_way_->stats().largest_change},
-                        {"mean_lag", two_way_->stats().mean_lag()}};
-  }
-  return reply;
-}
-
-nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
-  nlohmann::json reply = {{"command", "swap_source"}};
-  try {
-    JsonFields f(body, "control");
-    f.only({"command", "source", "fade_time", "session"});
-    auto next = waves::make_source(f.object("source"), hello_.scene.depth, hello_.scene.g,
-                                   "control.source");
-    // Default: one period of the new source (of the old one if the new has none).
-    const nlohmann::json d_new = next->describe(), d_old = source_->describe();
-    const double period = d_new.contains("T")   ? d_new["T"].get<double>()
-                          : d_old.contains("T") ? d_old["T"].get<double>()
-                                                : config_.default_fade_time;
-    const double fade_time = f.number_or("fade_time", period);
-    if (!(fade_time >= 0.0)) f.fail("fade_time", "must not be negative");
-    if (two_way_ && !attach_two_way(*next)) {
-      logger("session")->warn("session {}: the new source is not the fnpf model: two-way coupling "
-                              "stops when the cross-fade ends", id_);
-    }
-    next->advance_to(t_next_);
-    const nlohmann::json advice = described_with_advice(*next, id_);
-    // A swap during a fade fades from the current blend (the running CrossFade), so the served
-    // field stays continuous; the inner fade is dropped when the outer one finishes. Each level
-    // of nesting doubles the cost of a step, so at most three fades run at once.
-    if (fade_ && fade_->nesting() >= 3) {
-      f.fail("source", "three swaps are already fading; wait until t = " +
-                           std::to_string(fade_->describe()["t0"].get<double>() +
-                                          fade_->describe()["fade_time"].get<double>()) + " s");
-    }
-    auto fade = std::make_unique<waves::CrossFade>(std::move(source_), std::move(next), t_next_,
-                                                   fade_time);
-    fade_ = fade.get();
-    source_ = std::move(fade);
-    reply["ok"] = true;
-    reply["t_from"] = t_next_;
-    reply["t_to"] = t_next_ + fade_time;
-    reply["source"] = source_->describe();
-    reply["warnings"] = advice.value("warnings", nlohmann::json::array());
-    if (record_) record_->add_event(t_next_, "swap_source: " + body.dump());
-    logger("session")->info("session {}: swapping source over {} s from t = {} s", id_, fade_time,
-                            t_next_);
-  } catch (const InputError& e) {
-    reply["ok"] = false;
-    reply["error"] = e.what();
-    logger("session")->warn("session {}: swap_source rejected: {}", id_, e.what());
-  } catch (const std::exception& e) {  // the new source failed while reaching t (e.g. a model
-    reply["ok"] = false;               // that went unstable): the old one keeps serving
-    reply["error"] = std::string("control.source: the new source failed to reach t = ") +
-                     std::to_string(t_next_) + " s: " + e.what();
-    logger("session")->warn("session {}: swap_source rejected: {}", id_, e.what());
-  }
-  return reply;
 }
 
 Outcome SessionLogic::on_bye(protocol::ByteSpan payload) {
   const protocol::Bye bye = protocol::decode_bye(payload);
   logger("session")->info("session {}: bye from client after {} steps (t = {} s){}", id_,
-                          next_step_, t_next_, bye.reason.empty() ? "" : ": " + bye.reason);
+                          next_step_, t_next_, bye.reason.empty() ? "" : ": " + excerpt(bye.reason));
   finish("client said bye");
   return {{protocol::frame(protocol::Bye{"bye"})}, After::close};
 }
@@ -455,9 +239,10 @@ Outcome SessionLogic::on_protocol_error(const ProtocolError& error) {
 
 Outcome SessionLogic::on_timeout(double seconds) {
   if (state_ == State::closed) return {};
-  return fail(ErrorCode::timeout, "no frame from the client for " + str(seconds) + " s " +
-                                      (state_ == State::awaiting_hello ? "(waiting for hello)"
-                                                                       : "(waiting for a step)"));
+  return fail(ErrorCode::timeout,
+              state_ == State::awaiting_hello
+                  ? "no hello within " + number_text(seconds) + " s of connecting"
+                  : "no frame from the client for " + number_text(seconds) + " s (waiting for a step)");
 }
 
 Outcome SessionLogic::on_shutdown() {
@@ -470,31 +255,7 @@ Outcome SessionLogic::on_shutdown() {
 void SessionLogic::finish(const std::string& why) {
   if (state_ == State::closed) return;
   state_ = State::closed;
-  try {
-    if (checks_ && checks_->finish()) report_checks();
-    if (absorption_) {
-      const std::string text = "absorption: " + std::to_string(absorption_->corrected_steps()) +
-                               " steps corrected, " +
-                               std::to_string(absorption_->skipped_non_finite()) +
-                               " gauge readings skipped (not finite)";
-      logger("session")->info("session {}: {}", id_, text);
-      if (record_) record_->add_event(t_next_, text);
-    }
-    if (two_way_) {
-      const TwoWayCoupling::Stats& st = two_way_->stats();
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "two-way: %llu FNPF steps blended, %llu skipped (no usable SPH sample); "
-                    "largest change %.4g m; lag of the SPH sample mean %.4g s, largest %.4g s",
-                    static_cast<unsigned long long>(st.blends),
-                    static_cast<unsigned long long>(st.skipped), st.largest_change, st.mean_lag(),
-                    st.lag_max);
-      logger("session")->info("session {}: {}", id_, buf);
-      if (record_) record_->add_event(t_next_, buf);
-    }
-  } catch (const std::exception& e) {
-    logger("record")->error("session {}: could not write its last checks: {}", id_, e.what());
-  }
+  finish_services();
   if (record_) {
     record_ = nullptr;
     try {

@@ -4,12 +4,14 @@
 //
 // States: awaiting_hello -> ready -> closed. Every handler returns the frames to send and what to
 // do afterwards; no handler throws. Protocol violations produce one error frame and `close`.
+// The code is split by concept: session_logic.cpp (hello, steps, bye, errors, the end),
+// session_control.cpp (status, swap_source, shutdown), session_services.cpp (what a session
+// runs beside serving the source: absorption, live checks, two-way coupling, the record).
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,13 +34,14 @@ class TwoWayCoupling;
 struct SessionConfig {
   std::string broker_name = "wavebroker";
   nlohmann::json default_source;     ///< used when the hello names no source
-  double default_fade_time = 2.0;    ///< [s] cross-fade of swap_source without fade_time
+  double default_fade_time = 2.0;    ///< [s] cross-fade of swap_source without fade_time, when
+                                     ///< neither source has a period
   Recorder* recorder = nullptr;      ///< null: nothing recorded
   std::function<std::size_t()> live_sessions;  ///< for status replies (may be empty)
   /// Control addressed to the broker or to another session (body has "session": N, or a
   /// status from a connection without hello); returns the reply body. Empty: not available.
   std::function<nlohmann::json(const nlohmann::json& body)> broker_control;
-  double check_window = 0.0;     ///< [s] accuracy-check window; 0: the source's period T (else 1 s)
+  double check_window = 0.0;     ///< [s] accuracy-check window; 0: the source's period (else 1 s)
   double check_h_over_dp = 2.0;  ///< the checks compare errors with h = check_h_over_dp * dp
 };
 
@@ -58,9 +61,9 @@ class SessionLogic {
 
   /// A complete frame whose header and checksum have been verified.
   Outcome on_frame(const protocol::FrameHeader& header, protocol::ByteSpan payload);
-  /// A framing error found by the transport (bad magic, oversize, checksum, ...).
+  /// A framing error found by the transport (bad magic, oversize, checksum, truncated, ...).
   Outcome on_protocol_error(const protocol::ProtocolError& error);
-  /// The peer stayed silent longer than allowed.
+  /// The peer stayed silent longer than allowed, or sent no hello in time.
   Outcome on_timeout(double seconds);
   /// The broker is stopping: say bye.
   Outcome on_shutdown();
@@ -88,13 +91,19 @@ class SessionLogic {
   Outcome on_step(protocol::ByteSpan payload);
   Outcome on_control(protocol::ByteSpan payload);
   Outcome on_bye(protocol::ByteSpan payload);
+  Outcome on_client_error(protocol::ByteSpan payload);
   Outcome fail(protocol::ErrorCode code, const std::string& message);
+  protocol::Welcome welcome();
   nlohmann::json swap_source(const nlohmann::json& body);
+  void start_fade(waves::WaveSourcePtr next, double fade_time);
   nlohmann::json status() const;
   void advance_source(double t);
-  void start_absorption_and_checks(const nlohmann::json& source_description);
+  // session_services.cpp
+  void start_services();
+  void start_checks();
   void report_checks();
   bool attach_two_way(waves::WaveSource& source);
+  void finish_services();
 
   std::uint64_t id_;
   SessionConfig config_;
@@ -109,8 +118,19 @@ class SessionLogic {
                                                   ///< points at it)
   std::vector<double> eta_target_now_;  ///< [m] the source at the gauges at t_next_ (eta_AWAS)
   std::uint64_t next_step_ = 0;
-  double t_next_ = 0.0;  ///< [s] the t the next step request must carry
+  double t_next_ = 0.0;   ///< [s] the t the next step request must carry
+  double dt_last_ = 0.0;  ///< [s] the previous request's dt (dt_coupling before step 0)
   std::chrono::steady_clock::time_point started_;
 };
+
+/// The source spec for a session (the hello's, or the broker's default), built in the scene's
+/// depth; throws InputError for a spec the wave-source module refuses or one that gives "depth"
+/// (the scene's depth is the source's: PROTOCOL.md §5.1.2).
+waves::WaveSourcePtr make_session_source(const nlohmann::json& spec, const protocol::Scene& scene,
+                                         const std::string& path);
+
+/// The source's description with the validity advice ("warnings"), each piece logged for
+/// session `id`; throws InputError when the description is over protocol::kMaxDescription bytes.
+nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint64_t id);
 
 }  // namespace wavebroker::server

@@ -20,21 +20,9 @@ double ramp_end(const waves::WaveSource& source) {
   return hi;
 }
 
-double source_period(const nlohmann::json& description) {
-  for (const char* key : {"T", "Tp"}) {
-    if (description.contains(key) && description[key].is_number()) {
-      const double period = description[key].get<double>();
-      return period > 0.0 && std::isfinite(period) ? period : 0.0;
-    }
-  }
-  return 0.0;
-}
-
-double group_velocity(const nlohmann::json& description, double depth, double g) {
-  const double shallow = std::sqrt(g * depth);
-  const double period = source_period(description);
-  if (period == 0.0) return shallow;
-  const double omega = 2.0 * std::numbers::pi / period;
+double group_velocity(std::optional<double> period, double depth, double g) {
+  if (!period || !(*period > 0.0) || !std::isfinite(*period)) return std::sqrt(g * depth);
+  const double omega = 2.0 * std::numbers::pi / *period;
   const double k = waves::solve_dispersion(omega, depth, g);
   const double kd2 = 2.0 * k * depth;
   const double n = kd2 > 700.0 ? 0.5 : 0.5 * (1.0 + kd2 / std::sinh(kd2));
@@ -42,10 +30,9 @@ double group_velocity(const nlohmann::json& description, double depth, double g)
 }
 
 std::vector<double> check_start_times(const waves::WaveSource& source,
-                                      const nlohmann::json& description,
                                       const protocol::Scene& scene, double window) {
   const double t_ramp = ramp_end(source);
-  const double cg = group_velocity(description, scene.depth, scene.g);
+  const double cg = group_velocity(source.period(), scene.depth, scene.g);
   std::vector<double> out;
   out.reserve(scene.gauge_x.size());
   for (double x : scene.gauge_x) out.push_back(t_ramp + std::abs(x - scene.inlet.x) / cg + window);

@@ -8,13 +8,12 @@
 //   t_start,i = t_ramp + |x_i - x_inlet| / c_g + one window
 //
 //   t_ramp   end of the source's start-up ramp (WaveSource::ramping, found by bisection to 1 ms)
-//   c_g      linear group velocity of the source's period T (or Tp) in the scene's depth:
+//   c_g      linear group velocity of the source's period (WaveSource::period) in the scene's depth:
 //            c_g = c/2 (1 + 2kd / sinh 2kd) (Dean & Dalrymple 1991, eq. 4.71); without a period
 //            (replayed records) sqrt(g d), the fastest a wave travels, so checks start early
 //   window   the first wave to arrive is itself still ramped; one more window lets it pass
+#include <optional>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "protocol/messages.hpp"
 #include "wave_sources/wave_source.hpp"
@@ -24,16 +23,11 @@ namespace wavebroker::server {
 /// End of the source's ramp [s]: 0 when it does not ramp at t = 0; at most 1e4 s.
 double ramp_end(const waves::WaveSource& source);
 
-/// The source's period [s] from its description ("T", else "Tp"); 0 when it has none usable.
-double source_period(const nlohmann::json& description);
-
-/// Linear group velocity [m/s] of the period in `description` ("T", else "Tp") in depth d [m];
-/// sqrt(g d) when the description has no usable period.
-double group_velocity(const nlohmann::json& description, double depth, double g);
+/// Linear group velocity [m/s] of a wave of `period` [s] in depth d [m]; sqrt(g d) without one.
+double group_velocity(std::optional<double> period, double depth, double g);
 
 /// t_start for every gauge of the scene [s] (formula above); window [s] > 0.
 std::vector<double> check_start_times(const waves::WaveSource& source,
-                                      const nlohmann::json& description,
                                       const protocol::Scene& scene, double window);
 
 }  // namespace wavebroker::server

@@ -9,7 +9,7 @@ function(wb_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 
-wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp)
+wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp protocol/test_rules.cpp)
 # wave_theory links nothing of the broker: its tests link only it, which keeps it that way.
 add_executable(test_wave_theory wave_theory/test_dispersion.cpp wave_theory/test_piston_wavemaker.cpp
   wave_theory/test_zero_crossing.cpp)
@@ -39,3 +39,10 @@ target_compile_definitions(test_e2e PRIVATE
   PYTHON3_EXE="${Python3_EXECUTABLE}"
   PYTHON_CLIENT="${WAVEBROKER_ROOT}/examples/python_client.py")
 add_dependencies(test_e2e wavebroker sph_client)
+
+# Every rule of protocol/PROTOCOL.md has a test (tests/protocol/rules_to_tests.md).
+add_test(NAME ProtocolRules.EveryRuleHasATest
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/protocol/check_rule_table.py ${WAVEBROKER_ROOT})
+# The Python client checks its own encoders against PROTOCOL.md's worked examples.
+add_test(NAME PythonClient.WorkedExamplesOfTheText
+         COMMAND ${Python3_EXECUTABLE} ${WAVEBROKER_ROOT}/examples/python_client.py --self-test)

@@ -25,6 +25,7 @@ class CrossFade final : public WaveSource {
   bool ramping(double t) const override { return to_->ramping(t); }
   nlohmann::json describe() const override;
   double depth() const override { return to_->depth(); }
+  std::optional<double> period() const override { return to_->period(); }  ///< the new source's
 
   /// True once t is past the end of the fade: the caller may then serve `release()` alone.
   bool finished(double t) const { return !weight_.active(t); }

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/format.hpp"
 #include "wave_sources/spec_keys.hpp"
 #include "wave_theory/dispersion.hpp"
 
@@ -50,7 +51,7 @@ double sum_state(const double* cP, const double* cQ, std::size_t active) {
 /// Throws std::domain_error if a trough reaches the bed: the stretched coordinate needs d + eta > 0.
 void require_water_column(double eta, double depth) {
   if (!(depth + eta > 0.0)) {
-    throw std::domain_error("irregular: the trough eta = " + std::to_string(eta) +
+    throw std::domain_error("irregular: the trough eta = " + number_text(eta) +
                             " m reaches the bed; no water column to evaluate");
   }
 }
@@ -283,7 +284,7 @@ WaveSourcePtr make_irregular(const JsonFields& f, double depth, double g) {
     p.gamma = f.number_or("gamma", 3.3);
     // A_gamma = 1 - 0.287 ln(gamma) keeps m0 within ~2 % of Hs^2/16 only for moderate gamma.
     if (!(p.gamma >= 1.0 && p.gamma <= 10.0)) {
-      f.fail("gamma", "must be between 1 and 10, got " + std::to_string(p.gamma));
+      f.fail("gamma", "must be between 1 and 10, got " + number_text(p.gamma));
     }
   } else if (shape == "pm") {
     p.shape = SpectrumShape::pierson_moskowitz;
@@ -292,12 +293,12 @@ WaveSourcePtr make_irregular(const JsonFields& f, double depth, double g) {
     }
     p.gamma = 1.0;
   } else {
-    f.fail("spectrum", "unknown spectrum \"" + shape + "\" (expected \"jonswap\" or \"pm\")");
+    f.fail("spectrum", "unknown spectrum " + excerpt(shape) + " (expected \"jonswap\" or \"pm\")");
   }
   p.Hs = positive_key(f, "Hs");
   p.Tp = positive_key(f, "Tp");
   if (p.Hs > 0.78 * depth) {
-    f.fail("Hs", "Hs/d = " + std::to_string(p.Hs / depth) +
+    f.fail("Hs", "Hs/d = " + number_text(p.Hs / depth) +
                      " exceeds the depth-limited breaking criterion Hs/d <= 0.78");
   }
   if (f.has("components")) {
@@ -312,20 +313,20 @@ WaveSourcePtr make_irregular(const JsonFields& f, double depth, double g) {
   const double f_min = f.has("f_min") ? positive_key(f, "f_min") : kDefaultFMinOverFp * fp;
   const double f_max = f.has("f_max") ? positive_key(f, "f_max") : kDefaultFMaxOverFp * fp;
   if (!(f_min < f_max)) {
-    f.fail("f_min", "= " + std::to_string(f_min) + " Hz must be below f_max = " +
-                        std::to_string(f_max) + " Hz");
+    f.fail("f_min", "= " + number_text(f_min) + " Hz must be below f_max = " +
+                        number_text(f_max) + " Hz");
   }
   if (!(f_min < fp)) {
-    f.fail("f_min", "= " + std::to_string(f_min) + " Hz must be below the peak frequency 1/Tp = " +
-                        std::to_string(fp) + " Hz");
+    f.fail("f_min", "= " + number_text(f_min) + " Hz must be below the peak frequency 1/Tp = " +
+                        number_text(fp) + " Hz");
   }
   if (f_max > 10.0 * fp) {  // beyond it the spectrum holds nothing and the band is wasted
-    f.fail("f_max", "= " + std::to_string(f_max) + " Hz is above 10/Tp = " +
-                        std::to_string(10.0 * fp) + " Hz, where the spectrum is negligible");
+    f.fail("f_max", "= " + number_text(f_max) + " Hz is above 10/Tp = " +
+                        number_text(10.0 * fp) + " Hz, where the spectrum is negligible");
   }
   if (!(f_max > fp)) {
-    f.fail("f_max", "= " + std::to_string(f_max) + " Hz must be above the peak frequency 1/Tp = " +
-                        std::to_string(fp) + " Hz");
+    f.fail("f_max", "= " + number_text(f_max) + " Hz must be above the peak frequency 1/Tp = " +
+                        number_text(fp) + " Hz");
   }
   if (f.has("f_min")) p.f_min = f_min;
   if (f.has("f_max")) p.f_max = f_max;
@@ -336,12 +337,12 @@ WaveSourcePtr make_irregular(const JsonFields& f, double depth, double g) {
   const double two_pi = 2.0 * std::numbers::pi;
   const double kd_peak = solve_dispersion(two_pi * fp, depth, g) * depth;
   if (!(kd_peak >= 1e-4 && kd_peak <= 200.0)) {
-    f.fail("Tp", "gives kd = " + std::to_string(kd_peak) + " at the peak, outside the supported "
+    f.fail("Tp", "gives kd = " + number_text(kd_peak) + " at the peak, outside the supported "
                  "range [1e-4, 200]");
   }
   const double kd_low = solve_dispersion(two_pi * f_min, depth, g) * depth;
   if (!(kd_low >= 1e-4)) {
-    f.fail("f_min", "gives kd = " + std::to_string(kd_low) + " below the supported 1e-4");
+    f.fail("f_min", "gives kd = " + number_text(kd_low) + " below the supported 1e-4");
   }
   return std::make_unique<IrregularWave>(p);
 }

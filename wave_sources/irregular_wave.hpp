@@ -64,6 +64,7 @@ class IrregularWave final : public WaveSource {
   bool ramping(double t) const override { return ramp_.active(t); }
   nlohmann::json describe() const override;
   double depth() const override { return p_.depth; }
+  std::optional<double> period() const override { return p_.Tp; }  ///< the peak period
 
   const std::vector<WaveComponent>& components() const { return components_; }
   const std::vector<double>& wavenumbers() const { return k_; }  ///< [rad/m] k_i

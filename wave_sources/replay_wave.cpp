@@ -10,6 +10,7 @@
 
 #include <unsupported/Eigen/FFT>
 
+#include "common/format.hpp"
 #include "wave_sources/spec_keys.hpp"
 #include "wave_theory/dispersion.hpp"
 #include "wave_theory/ramp.hpp"
@@ -105,11 +106,11 @@ void ReplayWave::build_components(const std::vector<double>& demeaned) {
   taper_ =
       p_.taper.value_or(std::min(f_peak_ > 0.0 ? 1.0 / f_peak_ : 0.05 * duration, 0.05 * duration));
   if (!(f_max_ > f_min_)) {
-    throw std::invalid_argument("the band [f_min, f_max] = [" + std::to_string(f_min_) + ", " +
-                                std::to_string(f_max_) + "] Hz is empty");
+    throw std::invalid_argument("the band [f_min, f_max] = [" + number_text(f_min_) + ", " +
+                                number_text(f_max_) + "] Hz is empty");
   }
   if (taper_ < 0.0 || 2.0 * taper_ > duration) {
-    throw std::invalid_argument("the taper " + std::to_string(taper_) +
+    throw std::invalid_argument("the taper " + number_text(taper_) +
                                 " s is negative or longer than half the record");
   }
 
@@ -331,7 +332,7 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
 
   std::string format = f.string_or("format", "auto");
   if (format != "auto" && format != "text" && format != "hdf5") {
-    f.fail("format", "\"" + format + "\" is not \"auto\", \"text\" or \"hdf5\"");
+    f.fail("format", excerpt(format) + " is not \"auto\", \"text\" or \"hdf5\"");
   }
   if (format == "auto") format = looks_like_hdf5(p.file) ? "hdf5" : "text";
 
@@ -388,18 +389,18 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
     p.f_max = f.number("f_max");
     if (!(*p.f_max > p.f_min.value_or(0.0))) f.fail("f_max", "must exceed f_min");
     if (*p.f_max > nyquist * (1.0 + 1e-9)) {
-      f.fail("f_max", "is " + std::to_string(*p.f_max) + " Hz, above the Nyquist frequency " +
-                          std::to_string(nyquist) + " Hz of the " + std::to_string(dt) +
+      f.fail("f_max", "is " + number_text(*p.f_max) + " Hz, above the Nyquist frequency " +
+                          number_text(nyquist) + " Hz of the " + number_text(dt) +
                           " s sampling");
     }
   }
   if (p.f_min && *p.f_min >= nyquist) {
-    f.fail("f_min", "is at or above the Nyquist frequency " + std::to_string(nyquist) + " Hz");
+    f.fail("f_min", "is at or above the Nyquist frequency " + number_text(nyquist) + " Hz");
   }
   if (f.has("taper")) {
     p.taper = f.number("taper");
     if (*p.taper < 0.0 || 2.0 * *p.taper > duration) {
-      f.fail("taper", "must be between 0 and half the record (" + std::to_string(duration) + " s)");
+      f.fail("taper", "must be between 0 and half the record (" + number_text(duration) + " s)");
     }
   }
   // A trough below the bed leaves no water column (and breaks the stretching d + eta > 0).
@@ -407,8 +408,8 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
       std::accumulate(series.v.begin(), series.v.end(), 0.0) / static_cast<double>(series.v.size());
   const double lowest = *std::min_element(series.v.begin(), series.v.end()) - mean;
   if (!(lowest > -depth)) {
-    f.fail(value_key, "the record reaches eta = " + std::to_string(lowest) +
-                          " m about its mean, at or below the bed (-" + std::to_string(depth) +
+    f.fail(value_key, "the record reaches eta = " + number_text(lowest) +
+                          " m about its mean, at or below the bed (-" + number_text(depth) +
                           " m): check scale (units)");
   }
   std::unique_ptr<ReplayWave> wave;
@@ -425,8 +426,8 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
                         " are served: narrow [f_min, f_max] or replay a shorter record");
   }
   if (wave->component_count() == 0) {
-    f.fail("f_max", "the band [" + std::to_string(wave->f_min()) + ", " +
-                        std::to_string(wave->f_max()) + "] Hz holds no component of the record");
+    f.fail("f_max", "the band [" + number_text(wave->f_min()) + ", " +
+                        number_text(wave->f_max()) + "] Hz holds no component of the record");
   }
   return wave;
 }

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/format.hpp"
 #include "common/json_fields.hpp"
 #include "wave_sources/fnpf/fnpf_spec.hpp"
 #include "wave_sources/linear_wave.hpp"
@@ -20,8 +21,8 @@ namespace {
 /// kd range where the solvers are tested and cosh(5 k (z + d)) stays far from overflow.
 void check_kd(const JsonFields& f, double kd, double max_kd) {
   if (!(kd >= 1e-4 && kd <= max_kd)) {
-    f.fail("T", "gives kd = " + std::to_string(kd) + " outside the supported range [1e-4, " +
-                    std::to_string(max_kd) + "]");
+    f.fail("T", "gives kd = " + number_text(kd) + " outside the supported range [1e-4, " +
+                    number_text(max_kd) + "]");
   }
 }
 
@@ -62,7 +63,7 @@ WaveSourcePtr make_stokes(const JsonFields& f, int order, double depth, double g
   // Fenton's own programs refuse Stokes theory for L/d > 10 (Fenton 1990); past it the series
   // gives crests below still water or troughs above it.
   if (wave->wavelength() / depth > 10.0) {
-    f.fail("T", "gives L/d = " + std::to_string(wave->wavelength() / depth) +
+    f.fail("T", "gives L/d = " + number_text(wave->wavelength() / depth) +
                     " > 10, where Stokes theory fails (Fenton 1990); use \"streamfunction\"");
   }
   const nlohmann::json d = wave->describe();
@@ -110,7 +111,7 @@ WaveSourcePtr make_kind(const nlohmann::json& spec, double depth, double g,
   if (kind == "fnpf") return fnpf::make_fnpf(f, depth, g);
   constexpr const char* kAvailable =
       "available: airy, stokes2, stokes3, stokes5, streamfunction, irregular, replay, fnpf";
-  f.fail("kind", "unknown wave-source kind \"" + kind + "\" (" + kAvailable + ")");
+  f.fail("kind", "unknown wave-source kind " + excerpt(kind) + " (" + kAvailable + ")");
 }
 
 }  // namespace

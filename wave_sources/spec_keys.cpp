@@ -4,18 +4,20 @@
 #include <numbers>
 #include <string>
 
+#include "common/format.hpp"
+
 namespace wavebroker::waves {
 
 double positive_key(const JsonFields& f, const char* key) {
   const double v = f.number(key);
-  if (!(v > 0.0)) f.fail(key, "must be positive, got " + std::to_string(v));
+  if (!(v > 0.0)) f.fail(key, "must be positive, got " + number_text(v));
   return v;
 }
 
 void check_scene_depth(const JsonFields& f, double depth) {
   if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9 * depth) {
-    f.fail("depth", "is " + std::to_string(f.number("depth")) + " m but the scene's depth is " +
-                        std::to_string(depth) + " m");
+    f.fail("depth", "is " + number_text(f.number("depth")) + " m but the scene's depth is " +
+                        number_text(depth) + " m");
   }
 }
 
@@ -30,7 +32,7 @@ MeanCurrent current_key(const JsonFields& f) {
   if (current == "eulerian") return MeanCurrent::eulerian;
   if (current == "mass_transport") return MeanCurrent::mass_transport;
   f.fail("current", "must be \"eulerian\" (zero Eulerian mean current) or \"mass_transport\" "
-                    "(zero depth-mean mass transport, closed flume), got \"" + current + "\"");
+                    "(zero depth-mean mass transport, closed flume), got " + excerpt(current));
 }
 
 RegularKeys read_regular(const JsonFields& f, double depth) {
@@ -44,7 +46,7 @@ RegularKeys read_regular(const JsonFields& f, double depth) {
   r.ramp_periods = f.number_or("ramp_periods", 0.0);
   if (r.ramp_periods < 0.0) f.fail("ramp_periods", "must not be negative");
   if (r.H > 0.78 * depth) {
-    f.fail("H", "H/d = " + std::to_string(r.H / depth) +
+    f.fail("H", "H/d = " + number_text(r.H / depth) +
                     " exceeds the depth-limited breaking criterion H/d <= 0.78");
   }
   return r;

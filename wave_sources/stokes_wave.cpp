@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/format.hpp"
 #include "wave_theory/dispersion.hpp"
 
 namespace wavebroker::waves {
@@ -34,7 +35,7 @@ StokesWave::StokesWave(const StokesParams& p) : p_(p) {
   }
   if (!converged || !(k > 0.0)) {
     throw std::runtime_error("Stokes dispersion relation did not converge (H = " +
-                             std::to_string(p_.H) + " m, T = " + std::to_string(p_.T) + " s)");
+                             number_text(p_.H) + " m, T = " + number_text(p_.T) + " s)");
   }
   set_wavenumber(k);
 }

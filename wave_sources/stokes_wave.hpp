@@ -53,6 +53,7 @@ class StokesWave final : public WaveSource {
   bool ramping(double t) const override { return ramp_.active(t); }
   nlohmann::json describe() const override;
   double depth() const override { return p_.depth; }
+  std::optional<double> period() const override { return p_.T; }
 
   double wavenumber() const { return k_; }
   double wavelength() const;

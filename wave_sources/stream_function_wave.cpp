@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "common/format.hpp"
 #include "wave_theory/dispersion.hpp"
 #include "wave_sources/spec_keys.hpp"
 #include "wave_sources/validity.hpp"
@@ -161,8 +162,8 @@ double linear_wavenumber(double T, double depth, double g, double U0) {
     if (std::abs(next - k) <= 1e-14 * k) return next;
     k = next;
   }
-  throw std::invalid_argument("no linear wave of period " + std::to_string(T) +
-                              " s exists on a current of " + std::to_string(U0) +
+  throw std::invalid_argument("no linear wave of period " + number_text(T) +
+                              " s exists on a current of " + number_text(U0) +
                               " m/s (blocked)");
 }
 
@@ -478,7 +479,7 @@ WaveSourcePtr make_streamfunction(const JsonFields& f, double depth, double g) {
     f.fail("current_value", e.what());
   }
   if (!(k_linear * depth >= 1e-3 && k_linear * depth <= 200.0)) {
-    f.fail("T", "gives kd = " + std::to_string(k_linear * depth) +
+    f.fail("T", "gives kd = " + number_text(k_linear * depth) +
                     " outside the supported range [1e-3, 200]");
   }
 
@@ -486,8 +487,8 @@ WaveSourcePtr make_streamfunction(const JsonFields& f, double depth, double g) {
   // spending Newton iterations on it. 1.2: the nonlinear wavelength is longer, and so H_max.
   const double h_max_linear = highest_wave(2.0 * kPi / k_linear, depth);
   if (in.H > 1.2 * h_max_linear) {
-    f.fail("H", "= " + std::to_string(in.H) + " m is far above the highest steady wave (about " +
-                    std::to_string(h_max_linear) + " m, Fenton 1990) for this period and depth");
+    f.fail("H", "= " + number_text(in.H) + " m is far above the highest steady wave (about " +
+                    number_text(h_max_linear) + " m, Fenton 1990) for this period and depth");
   }
   std::unique_ptr<StreamFunctionWave> wave;
   std::string failure;
@@ -499,7 +500,7 @@ WaveSourcePtr make_streamfunction(const JsonFields& f, double depth, double g) {
   if (!wave) {
     const double ratio = in.H / highest_wave(2.0 * kPi / k_linear, depth);
     f.fail("H", "the stream-function solution did not converge (" + failure +
-                    "); H/H_max = " + std::to_string(ratio) +
+                    "); H/H_max = " + number_text(ratio) +
                     " with the linear wavelength: try a lower wave or a larger N");
   }
   // Breaking limits (H/d, Miche, Fenton 1990 highest wave) with the converged wavelength.

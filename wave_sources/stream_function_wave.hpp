@@ -116,7 +116,7 @@ class StreamFunctionWave final : public WaveSource {
   const FourierSolution& solution() const { return s_; }
   double wavenumber() const { return s_.k; }
   double wavelength() const { return s_.wavelength; }
-  double period() const { return s_.T; }
+  std::optional<double> period() const override { return s_.T; }
   double celerity() const { return s_.c; }
 
  private:

@@ -1,5 +1,6 @@
 #include "wave_sources/validity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -42,6 +43,13 @@ void refuse_breaking(const JsonFields& f, double H, double wavelength, double de
 
 std::vector<std::string> validity_warnings(const nlohmann::json& d) {
   std::vector<std::string> out;
+  if (d.value("kind", "") == "replay" && d.contains("problems") && d["problems"].contains("detail")) {
+    // What the reader dropped or bridged, with its counts and first places (DataProblems).
+    std::string detail = d["problems"]["detail"].get<std::string>();
+    std::replace(detail.begin(), detail.end(), '\n', ';');
+    out.push_back("the replayed record is not clean, the source bridges it by interpolation: " + detail);
+    return out;
+  }
   if (!d.contains("kind") || !d.contains("H") || !d.contains("wavelength") || !d.contains("depth")) {
     return out;
   }

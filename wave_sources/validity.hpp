@@ -22,7 +22,8 @@ double highest_wave(double wavelength, double depth);
 /// (Miche), or H > H_max (Fenton 1990).
 void refuse_breaking(const JsonFields& f, double H, double wavelength, double depth);
 
-/// Advice for a source description with "kind", "H", "wavelength", "depth" (others: none):
+/// Advice for a source description: for a replay whose record had missing cells, repeated times
+/// or gaps, that (with the counts and first places); with "kind", "H", "wavelength", "depth":
 ///  - airy or Stokes with Ursell number H L^2 / d^3 > 26 (the usual Stokes/cnoidal boundary);
 ///  - airy with H/H_max > 0.1, stokes2/3 with H/H_max > 0.4, stokes5 with H/H_max > 0.8:
 ///    nonlinearity beyond what the theory carries well; a better theory is named.

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <span>
 
 #include <nlohmann/json.hpp>
@@ -42,6 +43,10 @@ class WaveSource {
 
   /// Whether the start-up ramp still scales the wave at time t.
   virtual bool ramping(double t) const { (void)t; return false; }
+
+  /// The wave's period [s]: T of a regular wave, the peak period Tp of a spectrum; none for
+  /// sources without one (a replayed record, still water).
+  virtual std::optional<double> period() const { return std::nullopt; }
 
   /// Kind, parameters and derived quantities (depth, period, wavelength, ...) as JSON.
   virtual nlohmann::json describe() const = 0;

@@ -11,6 +11,7 @@
 
 #include <H5Cpp.h>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 
 namespace wavebroker::waves {
@@ -106,8 +107,8 @@ class SeriesBuilder {
                        "; every row needs a time");
     }
     if (value.kind == Cell::Kind::text) {
-      throw InputError(where_(line) + ": " + to_string(c_.value) + " holds \"" +
-                       std::string(value_text) + "\", which is not a number");
+      throw InputError(where_(line) + ": " + to_string(c_.value) + " holds " +
+                       excerpt(value_text) + ", which is not a number");
     }
     const double t = time.value * c_.time_scale + c_.time_offset;
     if (have_time_ && t < last_t_) {
@@ -175,14 +176,14 @@ std::size_t resolve_column(const ColumnRef& c, const TextLayout& layout, std::si
   if (const auto* name = std::get_if<std::string>(&c)) {
     if (!layout.header) {
       throw InputError(where + ": the file has no header row, so the " + std::string(role) +
-                       " column must be a 0-based index, not \"" + *name + "\"");
+                       " column must be a 0-based index, not " + excerpt(*name));
     }
     const auto it = std::find(layout.names.begin(), layout.names.end(), *name);
     if (it == layout.names.end()) {
       std::string list;
       for (const auto& n : layout.names) list += (list.empty() ? "" : ", ") + n;
-      throw InputError(where + ": no " + std::string(role) + " column named \"" + *name +
-                       "\" in the header (columns: " + list + ")");
+      throw InputError(where + ": no " + std::string(role) + " column named " + excerpt(*name) +
+                       " in the header (columns: " + list + ")");
     }
     index = static_cast<std::size_t>(it - layout.names.begin());
   } else {
@@ -199,7 +200,7 @@ std::size_t resolve_column(const ColumnRef& c, const TextLayout& layout, std::si
 }  // namespace
 
 std::string to_string(const ColumnRef& c) {
-  if (const auto* name = std::get_if<std::string>(&c)) return "column \"" + *name + "\"";
+  if (const auto* name = std::get_if<std::string>(&c)) return "column " + excerpt(*name);
   return "column " + std::to_string(std::get<std::size_t>(c));
 }
 
@@ -216,8 +217,7 @@ std::string DataProblems::summary(std::size_t max_listed, const std::string& whe
     s << ")";
   };
   list(missing_cells, "missing/NaN cells, rows dropped", [&](const MissingCell& m) {
-    return where + " " + std::to_string(m.line) + " t=" + format_number(m.t) + " s \"" + m.text +
-           "\"";
+    return where + " " + std::to_string(m.line) + " t=" + format_number(m.t) + " s " + excerpt(m.text, 16);
   });
   list(repeated_times, "repeated times, later rows dropped", [&](const RepeatedTime& r) {
     return where + " " + std::to_string(r.line) + " t=" + format_number(r.t) + " s";
@@ -451,8 +451,8 @@ UniformSeries resample_uniform(const TimeSeries& s, double dt) {
   // 1e-6 allows for round-off in a median step read from decimal text.
   const double samples = std::floor(s.duration() / out.dt + 1e-6) + 1.0;
   if (!(samples >= 4.0) || !(samples <= static_cast<double>(kMaxResampled))) {
-    throw InputError(s.origin + ": resampling " + std::to_string(s.duration()) + " s at " +
-                     std::to_string(out.dt) + " s gives " + std::to_string(samples) +
+    throw InputError(s.origin + ": resampling " + number_text(s.duration()) + " s at " +
+                     number_text(out.dt) + " s gives " + number_text(samples) +
                      " samples; between 4 and " + std::to_string(kMaxResampled) +
                      " are supported (a stray time value, or a record too long?)");
   }

@@ -103,12 +103,7 @@ void CoupledBoundaries::connect(const std::string& case_name) {
                          spec_.absorption ? "on" : "off",
                          scene_.two_way ? std::to_string(scene_.two_way_x.size()) + " samples"
                                         : std::string("off"));
-  for (const char* key : {"T", "Tp"}) {
-    if (w.source.contains(key) && w.source[key].is_number() && w.source[key].get<double>() > 0.0) {
-      balance_.every = w.source[key].get<double>();
-      break;
-    }
-  }
+  if (w.period && *w.period > 0.0) balance_.every = *w.period;
   ob_.values(0) = ZoneValuesSource(inlet_values(last_));
   ob_.values(1) = ZoneValuesSource(outlet_values(last_));
 }

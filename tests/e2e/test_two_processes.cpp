@@ -148,6 +148,43 @@ TEST_F(TwoProcesses, BadCommandLinesAreRefused) {
   EXPECT_NE(wait_exit(spawn({SPH_CLIENT_EXE, "--dt", "-1"})), 0);
 }
 
+// The rough edges of the command line, each refused or mended with a message a user can act on.
+TEST_F(TwoProcesses, CommandLineRoughEdgesAreMended) {
+  const std::string out = (dir / "out.txt").string();
+  // An invalid default --source is refused at start, with the reason (not at every hello).
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "--port", "0", "--source", R"({"kind":"airy","H":0.1})"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("--source.T: missing required key"), std::string::npos) << slurp(out);
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "--port", "0", "--source", R"({"kind":"airy","H":0.1,"T":1.2,"depth":0.4})"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("--source.depth: not allowed"), std::string::npos) << slurp(out);
+  // --spec takes a file by its path, not only as @FILE; a syntax error says where.
+  const std::string spec = (dir / "spec.json").string();
+  std::ofstream(spec) << "{\"kind\": \"airy\",\n \"H\": 0.1, \"T\": 1.2}\n";
+  for (const std::string& arg : {spec, "@" + spec}) {
+    EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", arg, "--depth", "0.4", "--t", "0:0:1"}, out), 0) << arg;
+    EXPECT_EQ(slurp(out).substr(0, 8), "t,eta\n0,") << arg;
+  }
+  std::ofstream(spec) << "{\"kind\": \"airy\",\n \"H\": 0.1,, \"T\": 1.2}\n";
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", spec, "--depth", "0.4"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("spec.json\": not valid JSON at line 2, column 11"), std::string::npos) << slurp(out);
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", "no_such.json", "--depth", "0.4"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("\"no_such.json\" is neither JSON"), std::string::npos) << slurp(out);
+  // Numbers in messages in their shortest form, never %f (200060004.000000).
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", R"({"kind":"airy","H":0.1,"T":1.2,"depth":200060004})",
+                         "--depth", "0.4"}, out, true), 1);
+  EXPECT_EQ(slurp(out).find(".000000"), std::string::npos) << slurp(out);
+  EXPECT_NE(slurp(out).find("200060004"), std::string::npos) << slurp(out);
+}
+
+TEST_F(TwoProcesses, SampleSaysWhatTheFnpfModelDid) {
+  const std::string out = (dir / "fnpf.txt").string();
+  const std::string spec = R"({"kind":"fnpf","x0":-4,"length":12,"dx":0.05,"levels":9,"dt":0.012,
+      "generation":{"x_begin":-4,"x_end":-2},"target":{"kind":"airy","H":0.05,"T":1.2}})";
+  ASSERT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", spec, "--depth", "0.4", "--t", "0:0.12:0.06"}, out, true), 0);
+  const std::string text = slurp(out);
+  EXPECT_NE(text.find("fnpf: 12 steps, "), std::string::npos) << text;  // (0.12 + 2 x 0.012) / 0.012
+  EXPECT_NE(text.find(" Laplace solves, GMRES iterations "), std::string::npos) << text;
+}
+
 TEST_F(TwoProcesses, CtlListsAndSwapsARunningSession) {
   start_broker();
   client::ClientOptions o;
@@ -184,7 +221,7 @@ TEST_F(TwoProcesses, CtlListsAndSwapsARunningSession) {
   std::string all;
   for (char* line : text) all += std::string(line) + "\n";
   H5Dvlen_reclaim(str.getId(), events.getSpace().getId(), H5P_DEFAULT, text.data());
-  EXPECT_NE(all.find("t=0.500000 swap_source"), std::string::npos) << all;
+  EXPECT_NE(all.find("t=0.5 swap_source"), std::string::npos) << all;
   EXPECT_NE(all.find("cross-fade finished"), std::string::npos) << all;
 }
 

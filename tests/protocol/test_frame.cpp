@@ -33,7 +33,7 @@ TEST(Frame, HeaderIsLittleEndianAndRoundTrips) {
   const auto h = encode_header(MessageType::step_reply, payload);
   EXPECT_EQ(h[0], 'W');
   EXPECT_EQ(h[3], 'K');
-  EXPECT_EQ(h[4], 1);  // version 1, low byte first
+  EXPECT_EQ(h[4], 2);  // version 2, low byte first
   EXPECT_EQ(h[5], 0);
   EXPECT_EQ(h[6], 4);  // step_reply
   EXPECT_EQ(h[8], 5);  // length 5
@@ -70,8 +70,10 @@ TEST(Frame, WrongMagicIsRejected) {
 
 TEST(Frame, UnsupportedVersionIsRejected) {
   Bytes f = sample_frame();
-  f[4] = 2;
-  EXPECT_EQ(code_of([&] { decode_header(f); }), ErrorCode::unsupported_version);
+  for (std::uint8_t v : {1, 3}) {  // version 1 frames are refused by their header alone
+    f[4] = v;
+    EXPECT_EQ(code_of([&] { decode_header(f); }), ErrorCode::unsupported_version) << int(v);
+  }
 }
 
 TEST(Frame, UnknownTypeIsRejected) {
@@ -103,6 +105,24 @@ TEST(Frame, CorruptPayloadFailsTheChecksum) {
   Bytes f = sample_frame();
   f.back() ^= 0x01;
   EXPECT_EQ(code_of([&] { next_frame(f); }), ErrorCode::bad_checksum);
+}
+
+// PROTOCOL.md §9: the worked examples are the bytes the codec writes, and it reads them back.
+TEST(Frame, WorkedExamplesAreTheCodecsBytes) {
+  const Bytes bye = {0x57, 0x56, 0x42, 0x4b, 0x02, 0x00, 0x08, 0x00, 0x11, 0x00, 0x00, 0x00,
+                     0xfe, 0x5b, 0x95, 0xd6, '{', '"', 'r', 'e', 'a', 's', 'o', 'n', '"', ':',
+                     '"', 'd', 'o', 'n', 'e', '"', '}'};
+  EXPECT_EQ(frame(Bye{"done"}), bye);
+  EXPECT_EQ(decode_bye(next_frame(bye)->payload).reason, "done");
+  Bytes step = {0x57, 0x56, 0x42, 0x4b, 0x02, 0x00, 0x03, 0x00, 0x30, 0x00, 0x00, 0x00,
+                0xe4, 0xb0, 0x21, 0x64};
+  step.resize(16 + 16, 0);  // step = 0, t = 0.0
+  for (std::uint8_t b : {0x7b, 0x14, 0xae, 0x47, 0xe1, 0x7a, 0x94, 0x3f, 0x02, 0, 0, 0, 0, 0, 0, 0}) {
+    step.push_back(b);  // dt = 0.02, n_gauge = 2, n_two_way = 0
+  }
+  step.resize(64, 0);  // eta_gauge = {0.0, 0.0}
+  EXPECT_EQ(frame(StepRequest{0, 0.0, 0.02, {0.0, 0.0}, {}}), step);
+  EXPECT_EQ(decode_step_request(next_frame(step)->payload).dt, 0.02);
 }
 
 TEST(Frame, PayloadShorterThanDeclaredIsWrongLength) {

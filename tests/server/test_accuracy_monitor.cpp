@@ -1,5 +1,6 @@
 // Live accuracy checks: per-window RMS/max error, K_D from zero-up-crossing heights, drift,
-// inlet reflection estimate and warnings, against hand-computed values.
+// inlet reflection estimate, and the short verdict lines against their targets, against
+// hand-computed values.
 
 #include <cmath>
 #include <limits>
@@ -51,7 +52,9 @@ TEST(AccuracyMonitor, MeasuredEqualToTargetGivesKd1AndNoError) {
   EXPECT_NEAR(g.k_d, 1.0, 1e-12);
   EXPECT_NEAR(g.H_target, 2 * kA, 2 * kA * 1e-3);  // sampled crest and trough
   EXPECT_EQ(w.back().reflection_in, 0.0);
-  EXPECT_TRUE(check_warnings(w.back()).empty());
+  EXPECT_THAT(check_lines(w.back()),
+              ::testing::ElementsAre("WG_in t 4.8-5.99 s: K_D 1.000 PASS (0.95-1.05), RMS 0 H PASS (<= 0.1 H)",
+                                     "WG_out t 4.8-5.99 s: K_D 1.000 PASS (0.95-1.05), RMS 0 H PASS (<= 0.1 H)"));
   // No complete wave yet in the first window: K_D is not known.
   EXPECT_TRUE(std::isnan(w.front().gauges[0].k_d));
 }
@@ -66,6 +69,33 @@ TEST(AccuracyMonitor, ScaledSineGivesKdAndRmsErrorByHand) {
   EXPECT_NEAR(g.max_error, 0.2 * kA, 1e-12);  // the crest is sampled (T / dt = 120)
   EXPECT_NEAR(w.back().reflection_in, 0.2, 1e-10);
   EXPECT_NEAR(g.mean_error, 0.0, 1e-15);
+  // K_D 0.8 is out of its band; RMS / H = (0.2 A / sqrt 2) / (2 A) = 0.0707 is within 0.1.
+  const GaugeVerdict v = gauge_verdict(g);
+  EXPECT_FALSE(v.k_d_pass);
+  EXPECT_NEAR(v.rms_over_H, 0.1 / std::sqrt(2.0), 1e-4);  // H_target from samples: 2 A to 1e-3
+  EXPECT_TRUE(v.rms_pass);
+  EXPECT_FALSE(v.pass());
+  EXPECT_THAT(check_lines(w.back())[0], HasSubstr("K_D 0.800 FAIL (0.95-1.05), RMS 0.0707 H PASS"));
+}
+
+TEST(AccuracyMonitor, VerdictsAtTheEdgesOfTheTargets) {
+  GaugeCheck g;
+  g.samples = 100;
+  g.H_target = 0.1;
+  for (const auto& [k_d, pass] : {std::pair{0.95, true}, {1.05, true}, {0.9499, false}, {1.0501, false}}) {
+    g.k_d = k_d;
+    g.rms_error = 0.0;
+    EXPECT_EQ(gauge_verdict(g).k_d_pass, pass) << k_d;
+  }
+  g.k_d = 1.0;
+  g.rms_error = 0.01;  // 0.1 H exactly
+  EXPECT_TRUE(gauge_verdict(g).rms_pass);
+  g.rms_error = 0.0101;
+  EXPECT_FALSE(gauge_verdict(g).rms_pass);
+  EXPECT_FALSE(gauge_verdict(g).pass());
+  g.k_d = std::numeric_limits<double>::quiet_NaN();  // no complete wave: K_D neither passes nor fails
+  g.rms_error = 0.005;
+  EXPECT_TRUE(gauge_verdict(g).pass());
 }
 
 TEST(AccuracyMonitor, RmsMaxAndDriftOfAFewSamplesByHand) {
@@ -88,7 +118,7 @@ TEST(AccuracyMonitor, DriftIsTheMeanOffsetOfTheMeasuredLevel) {
   EXPECT_NEAR(w.back().gauges[0].rms_error, 0.003, 1e-12);
 }
 
-TEST(AccuracyMonitor, NonFiniteReadingsAreCountedLeftOutAndWarned) {
+TEST(AccuracyMonitor, NonFiniteReadingsAreCountedLeftOutAndSaid) {
   AccuracyMonitor m(2, 1.0, 0.01);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   m.add(0.0, std::vector{0.001, nan}, std::vector{0.0, 0.0});
@@ -100,25 +130,25 @@ TEST(AccuracyMonitor, NonFiniteReadingsAreCountedLeftOutAndWarned) {
   EXPECT_EQ(w.gauges[1].non_finite, 1u);
   EXPECT_EQ(w.gauges[1].max_error, 0.0);
   EXPECT_NEAR(w.gauges[0].mean_error, 0.002, 1e-15);
-  const auto warnings = check_warnings(w);
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_THAT(warnings[0], HasSubstr("WG1: 1 of 2 readings not finite"));
-  EXPECT_THAT(check_summary(w), HasSubstr("1 readings not finite"));
+  const auto lines = check_lines(w);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_THAT(lines[1], HasSubstr("WG_out t 0-0.5 s: K_D n/a (0.95-1.05), RMS n/a (<= 0.1 H), "
+                                  "1 readings not finite"));
   EXPECT_FALSE(m.finish());  // nothing left open
 }
 
-TEST(AccuracyMonitor, ErrorAboveHIsWarned) {
-  AccuracyMonitor m(1, 1.0, 0.01);
-  m.add(0.0, std::vector{0.011}, std::vector{0.0});
+TEST(AccuracyMonitor, GaugesBeyondTheSecondAreNamedG1G2) {
+  AccuracyMonitor m(4, 1.0, 0.01);
+  m.add(0.0, std::vector{0.0, 0.0, 0.0, 0.0}, std::vector{0.0, 0.0, 0.0, 0.0});
   m.finish();
-  const auto warnings = check_warnings(m.last());
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_THAT(warnings[0], HasSubstr("exceeds h = 10 mm"));
-  EXPECT_THAT(check_summary(m.last()), HasSubstr("WG0: rms 11 mm = 1.1 h"));
+  const auto lines = check_lines(m.last());
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_THAT(lines[2], ::testing::StartsWith("G1 t 0-0 s: "));
+  EXPECT_THAT(lines[3], ::testing::StartsWith("G2 t 0-0 s: "));
 }
 
-// A gauge given a start time ignores everything before it (no figures, no warnings, the summary
-// says when it starts), then is checked as any other.
+// A gauge given a start time ignores everything before it (no figures, no line), then is checked
+// as any other.
 TEST(AccuracyMonitor, GaugeIsIgnoredBeforeItsStart) {
   AccuracyMonitor m(2, kT, kH);
   m.set_start(1, 2.0 * kT);
@@ -132,8 +162,8 @@ TEST(AccuracyMonitor, GaugeIsIgnoredBeforeItsStart) {
   ASSERT_EQ(w.size(), 4u);
   EXPECT_EQ(w[0].gauges[1].samples, 0u);
   EXPECT_TRUE(std::isnan(w[0].gauges[1].rms_error));
-  EXPECT_TRUE(check_warnings(w[0]).empty());
-  EXPECT_THAT(check_summary(w[0]), HasSubstr("WG1: checked from t = 2.4 s (wave arrival)"));
+  ASSERT_EQ(check_lines(w[0]).size(), 1u);  // WG_in only
+  EXPECT_THAT(check_lines(w[0])[0], ::testing::StartsWith("WG_in "));
   EXPECT_EQ(w[2].gauges[1].samples, 120u);
   EXPECT_EQ(w[2].gauges[1].rms_error, 0.0);
   EXPECT_NEAR(w[3].gauges[1].k_d, 1.0, 1e-12);

@@ -1,7 +1,9 @@
 // Broker and coupling client in one process over loopback: normal sessions, many at once, and
 // every transport-level bad input while another session keeps being served.
 
+#include <chrono>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include <H5Cpp.h>
@@ -198,6 +200,68 @@ TEST_F(BrokerBadInput, TruncatedFrameThenDisconnect) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   EXPECT_EQ(broker.live_sessions(), 1u);  // only the good session is left
+}
+
+TEST_F(BrokerBadInput, HalfClosedMidHeaderGetsTruncated) {
+  RawSocket s(broker.port());
+  auto f = hello_frame();
+  f.resize(10);  // 10 of the 16 header bytes
+  s.send(f);
+  s.shutdown_write();
+  auto e = s.receive();
+  ASSERT_TRUE(e) << "no error frame";
+  ASSERT_EQ(e->first.type, MessageType::error);
+  const auto err = protocol::decode_error(e->second);
+  EXPECT_EQ(err.code, ErrorCode::truncated);
+  EXPECT_THAT(err.message, HasSubstr("frame header: the stream ended after 10 of 16 bytes"));
+  EXPECT_TRUE(s.closed_by_peer());
+}
+
+TEST_F(BrokerBadInput, HalfClosedMidPayloadGetsTruncated) {
+  RawSocket s(broker.port());
+  s.send(hello_frame());
+  ASSERT_EQ(s.receive()->first.type, MessageType::welcome);
+  auto step = protocol::frame(protocol::StepRequest{0, 0.0, 0.01, {0.0, 0.0}, {}});
+  step.resize(16 + 20);  // the header and 20 of the 48 payload bytes
+  s.send(step);
+  s.shutdown_write();
+  auto e = s.receive();
+  ASSERT_TRUE(e) << "no error frame";
+  const auto err = protocol::decode_error(e->second);
+  EXPECT_EQ(err.code, ErrorCode::truncated);
+  EXPECT_THAT(err.message, HasSubstr("step_request: the stream ended after 20 of the 48 payload bytes"));
+  EXPECT_TRUE(s.closed_by_peer());
+}
+
+TEST_F(BrokerBadInput, StreamEndingBetweenFramesIsNotTruncated) {
+  RawSocket s(broker.port());
+  s.send(hello_frame());
+  ASSERT_EQ(s.receive()->first.type, MessageType::welcome);
+  s.shutdown_write();
+  EXPECT_FALSE(s.receive());  // the broker closes without an error frame
+}
+
+TEST(BrokerTimeouts, HelloDeadlineCountsFromConnectingWhateverElseArrives) {
+  BrokerOptions o;
+  o.limits.hello_timeout = 0.6;
+  EmbeddedBroker broker(any_port(o));
+  RawSocket s(broker.port());
+  const auto connected = std::chrono::steady_clock::now();
+  // A status every 0.1 s, each answered, never a hello: the connection still ends at 0.6 s.
+  std::optional<protocol::ErrorMessage> error;
+  while (!error && std::chrono::steady_clock::now() - connected < std::chrono::seconds(10)) {
+    s.send(protocol::frame(protocol::Control{{{"command", "status"}}}));
+    auto f = s.receive();
+    ASSERT_TRUE(f) << "closed without an error frame";
+    if (f->first.type == MessageType::error) error = protocol::decode_error(f->second);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - connected).count();
+  ASSERT_TRUE(error) << "still open after " << elapsed << " s";
+  EXPECT_EQ(error->code, ErrorCode::timeout);
+  EXPECT_THAT(error->message, HasSubstr("no hello within 0.6 s of connecting"));
+  EXPECT_GE(elapsed, 0.6);
+  EXPECT_LT(elapsed, 5.0);  // before the fix, each status restarted the deadline: never
 }
 
 TEST(BrokerTimeouts, SilentClientsAreClosedWithATimeoutError) {
@@ -409,9 +473,16 @@ TEST(BrokerControl, AControlConnectionListsSessionsAndSwapsAnothersSource) {
   RawSocket ctl(broker.port());  // no hello: a control-only connection (wavebroker ctl)
   const auto status = control_over(ctl, {{"command", "status"}});
   ASSERT_EQ(status["ok"], true);
-  ASSERT_GE(status["sessions"].size(), 1u);
+  ASSERT_TRUE(status["sessions"].is_array());  // one type per field: the list, and the count
+  ASSERT_EQ(status["sessions"].size(), 2u);    // the session and this control connection
+  EXPECT_EQ(status["open_sessions"], 2);
   EXPECT_EQ(status["sessions"][0]["session_id"], 1);
   EXPECT_EQ(status["sessions"][0]["step"], 20);
+  EXPECT_EQ(status["sessions"][1]["ready"], false);
+  // A status for the running session, asked from here, has the count and no list.
+  const auto one = control_over(ctl, {{"command", "status"}, {"session", 1}});
+  EXPECT_EQ(one["open_sessions"], 2);
+  EXPECT_FALSE(one.contains("sessions"));
 
   const auto swap = control_over(ctl, {{"command", "swap_source"}, {"session", 1},
                                        {"source", airy(0.05, 2.0)}, {"fade_time", 0.5}});

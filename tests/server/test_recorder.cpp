@@ -64,6 +64,64 @@ TEST(Recorder, StepsReadBackExactly) {
   std::filesystem::remove(path);
 }
 
+std::string units_of(const H5::H5File& f, const std::string& path) {
+  H5::DataSet ds = f.openDataSet(path);
+  H5::Attribute a = ds.openAttribute("units");
+  std::string value;
+  a.read(a.getStrType(), value);
+  return value;
+}
+
+// Every dataset carries SI units (docs/recording.md), and the gauges carry the protocol's names.
+TEST(Recorder, GaugeNamesAndUnitsAreRecorded) {
+  const std::string path = temp_file("wb_recorder_units");
+  protocol::Scene scene = flume();
+  scene.gauge_x = {0.08, 2.32, 1.0, 1.5};
+  scene.two_way_x = {1.0, 2.0};
+  {
+    Recorder rec(path);
+    SessionRecord& r = rec.open_session(1, hello(scene), airy());
+    r.open_absorption(4.95);
+    r.open_checks(1.2, 0.02);
+    protocol::StepReply rep;
+    rep.values = {0.01, 0.0, std::vector<double>(scene.inlet.z.size(), 0.0),
+                  std::vector<double>(scene.outlet.z.size(), 0.0), std::vector<double>(4, 0.0)};
+    r.add_step({0, 0.0, 0.01, std::vector<double>(4, 0.0), {0.0, 0.0}}, rep, 0.0);
+    rec.close_session(1);
+  }
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  const std::string g = "/session_000001/";
+  const std::pair<const char*, const char*> expected[] = {
+      {"step", "1"}, {"flags", "1"}, {"t", "s"}, {"dt", "s"}, {"t_end", "s"}, {"wall_time", "s"},
+      {"eta_in", "m"}, {"eta_gauge", "m"}, {"eta_target", "m"}, {"eta_two_way", "m"},
+      {"u_in", "m/s"}, {"u_out", "m/s"}, {"du_in", "m/s"}, {"du_out", "m/s"}, {"inlet_z", "m"},
+      {"outlet_z", "m"}, {"gauge_x", "m"}, {"two_way_x", "m"}, {"events", ""},
+      {"checks/t_begin", "s"}, {"checks/t_end", "s"}, {"checks/reflection_in", "1"},
+      {"checks/samples", "1"}, {"checks/non_finite", "1"}, {"checks/rms_error", "m"},
+      {"checks/max_error", "m"}, {"checks/mean_error", "m"}, {"checks/rms_target", "m"},
+      {"checks/H_measured", "m"}, {"checks/H_target", "m"}, {"checks/k_d", "1"}};
+  for (const auto& [name, unit] : expected) EXPECT_EQ(units_of(f, g + name), unit) << name;
+  // ... and no dataset of the group goes without.
+  std::size_t datasets = 0;
+  for (const std::string group : {g, g + "checks/"}) {
+    H5::Group grp = f.openGroup(group);
+    for (hsize_t i = 0; i < grp.getNumObjs(); ++i) {
+      if (grp.getObjTypeByIdx(i) != H5G_DATASET) continue;
+      ++datasets;
+      EXPECT_TRUE(grp.openDataSet(grp.getObjnameByIdx(i)).attrExists("units")) << grp.getObjnameByIdx(i);
+    }
+  }
+  EXPECT_EQ(datasets, std::size(expected));
+  H5::Attribute names = f.openDataSet(g + "gauge_x").openAttribute("names");
+  std::vector<char*> text(4);
+  H5::StrType str(H5::PredType::C_S1, H5T_VARIABLE);
+  names.read(str, text.data());
+  EXPECT_EQ(std::vector<std::string>(text.begin(), text.end()),
+            (std::vector<std::string>{"WG_in", "WG_out", "G1", "G2"}));
+  H5Dvlen_reclaim(str.getId(), names.getSpace().getId(), H5P_DEFAULT, text.data());
+  std::filesystem::remove(path);
+}
+
 TEST(Recorder, OneGaugeStillGivesAMatrixAndScalarsAreVectors) {
   const std::string path = temp_file("wb_recorder_shape");
   protocol::Scene scene = flume();

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "common/input_error.hpp"
 #include "support/frames.hpp"
 #include "wave_sources/linear_wave.hpp"
 #include "wave_sources/source_factory.hpp"
@@ -89,12 +90,12 @@ TEST_F(SessionLogicTest, StepBeforeHelloIsBadState) {
 TEST(SessionLogicControl, StatusBeforeHelloIsAnsweredByTheBroker) {
   SessionConfig c = config();
   c.broker_control = [](const nlohmann::json& body) {
-    return nlohmann::json{{"command", body["command"]}, {"ok", true}, {"sessions", 3}};
+    return nlohmann::json{{"command", body["command"]}, {"ok", true}, {"open_sessions", 3}};
   };
   SessionLogic logic(4, c);
   const Reply r = only_frame(feed(logic, protocol::Control{{{"command", "status"}}}));
   ASSERT_EQ(r.type, MessageType::control_reply);
-  EXPECT_EQ(protocol::decode_control_reply(r.payload).body["sessions"], 3);
+  EXPECT_EQ(protocol::decode_control_reply(r.payload).body["open_sessions"], 3);
   EXPECT_FALSE(logic.closed());  // a control connection may go on sending controls
 }
 
@@ -198,7 +199,7 @@ TEST_F(SessionLogicTest, MalformedStepPayloadIsWrongLength) {
 
 TEST_F(SessionLogicTest, TimeoutClosesTheSession) {
   start();
-  expect_error(logic.on_timeout(60.0), ErrorCode::timeout, "60 s");
+  expect_error(logic.on_timeout(60.0), ErrorCode::timeout, "no frame from the client for 60 s");
 }
 
 TEST_F(SessionLogicTest, ByeIsAnsweredWithByeAndCloses) {
@@ -221,6 +222,95 @@ TEST_F(SessionLogicTest, StatusReportsStepTimeAndSource) {
   EXPECT_EQ(body["step"], 2);
   EXPECT_NEAR(body["t"].get<double>(), 0.02, 1e-12);
   EXPECT_EQ(body["source"]["kind"], "airy");
+  EXPECT_TRUE(body["open_sessions"].is_number_unsigned());  // one type per field
+  EXPECT_FALSE(body.contains("sessions"));                  // the array is the broker's status
+  EXPECT_FALSE(body.contains("absorption"));                // plain_flume: no absorption
+}
+
+TEST_F(SessionLogicTest, SourceDepthIsRefusedInHelloAndSwap) {
+  nlohmann::json deep = airy();
+  deep["depth"] = 0.4;  // even the scene's own depth: the spec does not give it
+  const auto e = only_frame(feed(logic, hello(scene, deep)));
+  ASSERT_EQ(e.type, MessageType::error);
+  const auto err = protocol::decode_error(e.payload);
+  EXPECT_EQ(err.code, ErrorCode::bad_source);
+  EXPECT_THAT(err.message, HasSubstr("hello.source.depth: not allowed: the source's depth is hello.scene.depth"));
+
+  SessionLogic other{2, config()};
+  ASSERT_EQ(only_frame(feed(other, hello(scene, airy()))).type, MessageType::welcome);
+  const auto body = protocol::decode_control_reply(
+      only_frame(feed(other, protocol::Control{{{"command", "swap_source"}, {"source", deep}}})).payload).body;
+  EXPECT_EQ(body["ok"], false);
+  EXPECT_THAT(body["error"].get<std::string>(), HasSubstr("control.source.depth: not allowed"));
+  EXPECT_FALSE(other.closed());
+}
+
+TEST_F(SessionLogicTest, FadeTimeOutsideItsRangeIsRefusedAndTheSessionGoesOn) {
+  start();
+  const auto swap = [&](double fade_time) {
+    const Reply r = only_frame(feed(logic, protocol::Control{{{"command", "swap_source"},
+                                                              {"source", airy(0.05, 2.0)},
+                                                              {"fade_time", fade_time}}}));
+    return protocol::decode_control_reply(r.payload).body;
+  };
+  for (double bad : {-0.001, 3600.001, 1e300}) {
+    const auto body = swap(bad);
+    EXPECT_EQ(body["ok"], false) << bad;
+    EXPECT_THAT(body["error"].get<std::string>(), HasSubstr("control.fade_time: ")) << bad;
+    EXPECT_THAT(body["error"].get<std::string>(), HasSubstr("lies outside [0, 3600] s")) << bad;
+  }
+  EXPECT_FALSE(logic.closed());
+  EXPECT_EQ(swap(3600.0)["ok"], true);  // the ends are in
+  EXPECT_EQ(swap(0.0)["ok"], true);
+  step(0);
+}
+
+TEST_F(SessionLogicTest, ClientErrorFramesAreAnsweredWithNothing) {
+  start();
+  const auto o = feed(logic, protocol::ErrorMessage{ErrorCode::internal, "the solver crashed"});
+  EXPECT_TRUE(o.frames.empty());
+  EXPECT_EQ(o.after, After::close);
+  EXPECT_TRUE(logic.closed());
+  // An unreadable one too.
+  SessionLogic other{2, config()};
+  const std::string junk = "not json";
+  const auto f = protocol::encode_frame(MessageType::error, protocol::Bytes(junk.begin(), junk.end()));
+  const auto view = protocol::next_frame(f);
+  const auto o2 = other.on_frame(view->header, view->payload);
+  EXPECT_TRUE(o2.frames.empty());
+  EXPECT_EQ(o2.after, After::close);
+}
+
+TEST_F(SessionLogicTest, WelcomeNamesTheSourcesPeriod) {
+  EXPECT_EQ(start(airy(0.1, 1.3)).period, 1.3);
+  SessionLogic other{2, config()};
+  const nlohmann::json still = {{"kind", "fnpf"}, {"x0", -4.0}, {"length", 12.0}, {"dx", 0.05},
+                                {"levels", 9}, {"dt", 0.012}};
+  const Reply r = only_frame(feed(other, hello(scene, still)));
+  ASSERT_EQ(r.type, MessageType::welcome);
+  EXPECT_FALSE(protocol::decode_welcome(r.payload).period);  // no target, no period
+}
+
+// A source whose description would not fit a welcome (PROTOCOL.md [H8]).
+class WordySource final : public waves::WaveSource {
+ public:
+  double eta(double, double) const override { return 0.0; }
+  double u(double, double, double) const override { return 0.0; }
+  double w(double, double, double) const override { return 0.0; }
+  nlohmann::json describe() const override { return {{"kind", "wordy"}, {"text", std::string(40000, 'w')}}; }
+  double depth() const override { return 0.4; }
+};
+
+TEST(SessionSources, DescriptionOverTheLimitIsRefused) {
+  const auto e = [] {
+    try {
+      described_with_advice(WordySource{}, 1);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(none)");
+  }();
+  EXPECT_THAT(e, HasSubstr("the source's description has 40026 bytes, more than the 32768 a welcome may carry"));
 }
 
 TEST_F(SessionLogicTest, SwapSourceCrossFadesWithoutAJump) {

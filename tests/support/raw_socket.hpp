@@ -33,6 +33,9 @@ class RawSocket {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
   }
+  /// Ends the sending half only (shutdown(SHUT_WR)): the broker reads end-of-stream and can still
+  /// write back.
+  void shutdown_write() { ::shutdown(fd_, SHUT_WR); }
   void send(const protocol::Bytes& b) {
     ASSERT_EQ(::send(fd_, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size()));
   }

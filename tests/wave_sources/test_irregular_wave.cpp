@@ -467,7 +467,7 @@ TEST(IrregularWaveSpec, ErrorsNameTheKey) {
   EXPECT_THAT(with("components", 64.5), HasSubstr("source.components: expected a non-negative"));
   EXPECT_THAT(with("seed", -1), HasSubstr("source.seed"));
   EXPECT_THAT(with("f_min", 0.0), HasSubstr("source.f_min: must be positive"));
-  EXPECT_THAT(with("f_min", 3.0), HasSubstr("source.f_min: = 3.000000 Hz must be below f_max"));
+  EXPECT_THAT(with("f_min", 3.0), HasSubstr("source.f_min: = 3 Hz must be below f_max = 2.5 Hz"));
   EXPECT_THAT(with("f_min", 0.9), HasSubstr("source.f_min"));  // above f_p = 0.833 Hz
   EXPECT_THAT(with("f_max", 0.8), HasSubstr("source.f_max"));  // below f_p
   EXPECT_THAT(with("direction", 0), HasSubstr("source.direction"));

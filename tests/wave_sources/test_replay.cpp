@@ -27,6 +27,7 @@
 #include "wave_theory/dispersion.hpp"
 #include "wave_sources/linear_wave.hpp"
 #include "wave_sources/replay_wave.hpp"
+#include "wave_sources/validity.hpp"
 #include "wave_theory/time_series.hpp"
 
 namespace wavebroker::waves {
@@ -395,6 +396,28 @@ TEST(ReplayWave, DefaultBandIsTheDeepWaterLimitAndNeverCutsThePeak) {
 // Spec
 
 using ReplaySpec = TempDir;
+
+TEST_F(ReplaySpec, ARecordWithNaNCellsAndGapsIsWarnedAboutWithCountsAndFirstPlaces) {
+  std::string text = "time,wg\n";
+  const LinearWave airy(small_airy());
+  for (int i = 0; i <= 1000; ++i) {
+    if (i >= 400 && i < 410) continue;  // a gap of 0.22 s
+    const double t = 0.02 * i;
+    const bool nan = i == 100 || i == 700;
+    text += std::to_string(t) + "," + (nan ? std::string("NaN") : std::to_string(100.0 * airy.eta(0.0, t))) + "\n";
+  }
+  const std::string file = write("wg.csv", text);
+  const nlohmann::json spec = {
+      {"kind", "replay"}, {"file", file}, {"column", "wg"}, {"scale", 0.01}, {"x_gauge", 0.0}};
+  const auto d = make_replay(JsonFields(spec, "source"), 0.4, kG)->describe();
+  EXPECT_EQ(d["problems"]["missing_cells"], 2);
+  EXPECT_EQ(d["problems"]["gaps"], 1);
+  const auto warnings = validity_warnings(d);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], HasSubstr("the replayed record is not clean"));
+  EXPECT_THAT(warnings[0], HasSubstr("2 missing/NaN cells, rows dropped (line 102 t=2 s \"NaN\""));
+  EXPECT_THAT(warnings[0], HasSubstr("1 gaps (step > 1.5 x median), bridged linearly (line 402 7.98-8.2 s)"));
+}
 
 TEST_F(ReplaySpec, BuildsFromAFileAndRejectsBadKeys) {
   std::string text = "time,wg\n";

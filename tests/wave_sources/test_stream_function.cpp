@@ -68,7 +68,7 @@ TEST(StreamFunctionWave, RenCaseMatchesTheFourierReference) {
   EXPECT_NEAR(w.u(0.0, crest, 0.0), 0.3797, 6e-5);
   EXPECT_NEAR(w.u(0.0, -0.4, 0.0), 0.1563, 6e-5);
   EXPECT_NEAR(w.solution().ubar1, 0.0, 1e-12);
-  EXPECT_NEAR(w.period(), 1.2, 1e-12);
+  EXPECT_NEAR(*w.period(), 1.2, 1e-12);
   // Note: H/H_max = 0.44 for this case.
   EXPECT_NEAR(w.describe()["H_over_Hmax"].get<double>(), 0.44, 0.005);
 }
@@ -103,7 +103,7 @@ TEST(StreamFunctionWave, FentonProgramCaseHalfTheDepthHigh) {
   const double crest = w.eta(0.0, 0.0);
   EXPECT_NEAR(crest / d, 0.3062, 6e-5);
   EXPECT_NEAR(w.eta(4.0 * d, 0.0) / d, -0.1438, 6e-5);
-  EXPECT_NEAR(w.period() * std::sqrt(g / d), 8.2599, 6e-5);
+  EXPECT_NEAR(*w.period() * std::sqrt(g / d), 8.2599, 6e-5);
   EXPECT_NEAR(w.celerity() / vel, 0.9685, 6e-5);
   EXPECT_NEAR(w.solution().ubar2 / vel, 0.0240, 6e-5);
   EXPECT_NEAR(w.solution().R / (g * d), 1.4752, 6e-5);
@@ -219,7 +219,7 @@ TEST(StreamFunctionWave, MeanLevelIsStillWaterLevel) {
 TEST(StreamFunctionWave, TravelsAtTheCelerityPhaseAndDirection) {
   StreamFunctionWave w(ren_wave());
   const double c = w.celerity();
-  EXPECT_NEAR(c * w.period(), w.wavelength(), 1e-12);
+  EXPECT_NEAR(c * *w.period(), w.wavelength(), 1e-12);
   for (double tau : {0.1, 0.37, 2.5}) {
     EXPECT_NEAR(w.eta(0.3 + c * tau, 0.2 + tau), w.eta(0.3, 0.2), 1e-13);
   }
@@ -353,7 +353,7 @@ TEST(StreamFunctionFactory, RefusesWavesAboveTheHighestWave) {
   // H/d = 0.15 < 0.78. It is refused before any Newton iteration (H > 1.2 H_max with the
   // linear wavelength), naming H.
   EXPECT_THAT(message({{"kind", "streamfunction"}, {"H", 0.3}, {"T", 1.0}}, 2.0),
-              HasSubstr("source.H: = 0.300000 m is far above the highest steady wave"));
+              HasSubstr("source.H: = 0.3 m is far above the highest steady wave (about 0.220498 m"));
   // Ren depth and period: H = 0.22 m (H/H_max = 0.9) is solved, H = 0.26 m is refused.
   EXPECT_EQ(message({{"kind", "streamfunction"}, {"H", 0.22}, {"T", 1.2}}), "no error");
   EXPECT_THAT(message({{"kind", "streamfunction"}, {"H", 0.26}, {"T", 1.2}}),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/format.hpp"
 #include "common/json_fields.hpp"
 
 namespace wavebroker::waves::fnpf {
@@ -52,13 +53,13 @@ Bathymetry make_bathymetry(const nlohmann::json& spec, double depth, const std::
     f.only({"kind", "x0"});
     if (std::abs(depth - 0.4) > 1e-9) {
       f.fail("kind", "the Beji & Battjes bar is defined for a 0.4 m deep flume, the scene has " +
-                         std::to_string(depth) + " m");
+                         number_text(depth) + " m");
     }
     const double x0 = f.number_or("x0", 6.0);
     b.x = {x0, x0 + 6.0, x0 + 8.0, x0 + 11.0};
     b.h = {0.4, 0.1, 0.1, 0.4};
   } else {
-    f.fail("kind", "unknown bathymetry \"" + kind + "\" (flat, table, slope, beji_battjes)");
+    f.fail("kind", "unknown bathymetry " + excerpt(kind) + " (flat, table, slope, beji_battjes)");
   }
   return b;
 }

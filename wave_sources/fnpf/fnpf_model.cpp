@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/format.hpp"
 #include "wave_sources/fnpf/savitzky_golay.hpp"
 
 namespace wavebroker::waves::fnpf {
@@ -117,7 +118,7 @@ void FnpfModel::solve_laplace(std::span<const double> eta, std::span<const doubl
   for (int i = 0; i < nx; ++i) {
     if (!(eta[i] + grid_.h[i] > 0.0) || !std::isfinite(eta[i])) {
       throw std::runtime_error("fnpf: the free surface reached the bed or is not finite at x = " +
-                               std::to_string(grid_.x[i]) + " m, t = " + std::to_string(t_) +
+                               number_text(grid_.x[i]) + " m, t = " + number_text(t_) +
                                " s (the wave broke or the model went unstable)");
     }
   }
@@ -130,7 +131,7 @@ void FnpfModel::solve_laplace(std::span<const double> eta, std::span<const doubl
     }
     direct_.factorize(a);
     if (direct_.info() != Eigen::Success) {
-      throw std::runtime_error("fnpf: the Laplace operator is singular at t = " + std::to_string(t_));
+      throw std::runtime_error("fnpf: the Laplace operator is singular at t = " + number_text(t_));
     }
     Eigen::Map<Vec>(phi_.data(), n) = direct_.solve(Eigen::Map<const Vec>(b_.data(), n));
     return;
@@ -152,9 +153,9 @@ void FnpfModel::solve_laplace(std::span<const double> eta, std::span<const doubl
   stats_.max_residual = std::max(stats_.max_residual, r.residual);
   if (!r.converged) {
     throw std::runtime_error("fnpf: GMRES did not reach the tolerance " +
-                             std::to_string(s_.solver.tolerance) + " in " +
+                             number_text(s_.solver.tolerance) + " in " +
                              std::to_string(r.iterations) + " iterations at t = " +
-                             std::to_string(t_) + " s (residual " + std::to_string(r.residual) + ")");
+                             number_text(t_) + " s (residual " + number_text(r.residual) + ")");
   }
 }
 

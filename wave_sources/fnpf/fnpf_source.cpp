@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 #include "wave_sources/fnpf/fd_stencil.hpp"
 
@@ -76,10 +77,10 @@ void FnpfSource::advance_to(double t) {
   if (t - model_.time() > max_catch_up_) {
     // One call that would step the model far ahead (a swap or a hello at a late time: the model
     // starts from rest at t = 0) stalls whoever asked, the broker's other sessions included.
-    throw InputError("fnpf: reaching t = " + std::to_string(t) + " s from the model's " +
-                     std::to_string(model_.time()) + " s means " +
+    throw InputError("fnpf: reaching t = " + number_text(t) + " s from the model's " +
+                     number_text(model_.time()) + " s means " +
                      std::to_string(static_cast<long>((t - model_.time()) / dt)) +
-                     " steps in one go, more than \"max_catch_up\" = " + std::to_string(max_catch_up_) +
+                     " steps in one go, more than \"max_catch_up\" = " + number_text(max_catch_up_) +
                      " s of simulated time allows; raise it, or start with the fnpf source from t = 0");
   }
   while (ring_[newest_].t < t + 1.5 * dt) {
@@ -94,7 +95,7 @@ void FnpfSource::advance_to(double t) {
 
 FnpfSource::Weights FnpfSource::time_weights(double t) const {
   if (count_ == 0 || ring_[newest_].t < t - 1e-9) {
-    throw std::logic_error("fnpf: advance_to(" + std::to_string(t) + ") must come before queries");
+    throw std::logic_error("fnpf: advance_to(" + number_text(t) + ") must come before queries");
   }
   Weights out;
   out.n = count_;
@@ -104,9 +105,9 @@ FnpfSource::Weights FnpfSource::time_weights(double t) const {
     times[j] = ring_[out.level[j]].t;
   }
   if (t < times[count_ - 1] - 1e-9) {
-    throw std::domain_error("fnpf: t = " + std::to_string(t) +
+    throw std::domain_error("fnpf: t = " + number_text(t) +
                             " s is before the model's stored time levels (it only steps forward; "
-                            "oldest " + std::to_string(times[count_ - 1]) + " s)");
+                            "oldest " + number_text(times[count_ - 1]) + " s)");
   }
   const auto w = fd_weights(t, std::span<const double>(times.data(), count_), 0);
   std::copy(w.begin(), w.end(), out.w.begin());
@@ -116,8 +117,8 @@ FnpfSource::Weights FnpfSource::time_weights(double t) const {
 void FnpfSource::require_inside(double x) const {
   const SigmaGrid& g = model_.grid();
   if (x < g.x.front() - 1e-9 || x > g.x.back() + 1e-9) {
-    throw std::domain_error("fnpf: x = " + std::to_string(x) + " m is outside the model's flume [" +
-                            std::to_string(g.x.front()) + ", " + std::to_string(g.x.back()) + "] m");
+    throw std::domain_error("fnpf: x = " + number_text(x) + " m is outside the model's flume [" +
+                            number_text(g.x.front()) + ", " + number_text(g.x.back()) + "] m");
   }
 }
 

@@ -38,6 +38,8 @@ class FnpfSource final : public WaveSource {
   bool ramping(double t) const override;
   nlohmann::json describe() const override;
   double depth() const override { return depth_; }
+  /// The generation target's period; none without a target.
+  std::optional<double> period() const override { return target_ ? target_->period() : std::nullopt; }
 
   /// Writes eta(x) to `file` every `every` steps from now on (fnpf_record.hpp).
   void record_to(const std::string& file, int every);

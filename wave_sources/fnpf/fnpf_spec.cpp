@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/format.hpp"
 #include "wave_sources/fnpf/fnpf_source.hpp"
 #include "wave_sources/source_factory.hpp"
 
@@ -27,8 +28,8 @@ RelaxationZoneSpec read_zone(const JsonFields& parent, const char* key, bool gen
   s.x_begin = z.number("x_begin");
   s.x_end = z.number("x_end");
   if (!(s.x_begin >= x0 - 1e-9 && s.x_end <= x1 + 1e-9 && s.x_end > s.x_begin)) {
-    z.fail("x_end", "the zone must lie inside the flume [" + std::to_string(x0) + ", " +
-                        std::to_string(x1) + "] m with x_begin < x_end");
+    z.fail("x_end", "the zone must lie inside the flume [" + number_text(x0) + ", " +
+                        number_text(x1) + "] m with x_begin < x_end");
   }
   s.outer_at_begin = (s.x_begin - x0) <= (x1 - s.x_end);
   const std::string shape = z.string_or("shape", "polynomial");
@@ -101,7 +102,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
           "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
           "solver", "smoothing", "breaking", "record", "current", "max_catch_up"});
   if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
-    f.fail("depth", "differs from the scene's depth " + std::to_string(depth) + " m");
+    f.fail("depth", "differs from the scene's depth " + number_text(depth) + " m");
   }
   FnpfSettings s;
   s.g = g;
@@ -119,7 +120,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     if (!(dx > 0.0)) f.fail("dx", "must be positive [m]");
     const double cells = grid.length / dx;
     if (!(cells <= 50000.0) || std::abs(cells - std::round(cells)) > 1e-6 * cells) {
-      f.fail("dx", "must divide the length " + std::to_string(grid.length) + " m into at most 50000 cells");
+      f.fail("dx", "must divide the length " + number_text(grid.length) + " m into at most 50000 cells");
     }
     grid.nx = static_cast<int>(std::round(cells)) + 1;
   } else {
@@ -157,7 +158,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   for (const RelaxationZoneSpec& z : s.zones) {
     const char* key = z.generation ? "generation" : "absorption";
     if (z.x_end - z.x_begin < 4.0 * dx_grid) {
-      f.fail(key, "the zone must span at least 4 columns (" + std::to_string(4.0 * dx_grid) + " m)");
+      f.fail(key, "the zone must span at least 4 columns (" + number_text(4.0 * dx_grid) + " m)");
     }
   }
   if (s.zones.size() == 2 && s.zones[0].x_end > s.zones[1].x_begin &&
@@ -191,7 +192,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
             : 0.0;
     if (std::abs(target_current - s.current) > 1e-9 ||
         (s.current != 0.0 && !target_desc.contains("current_value"))) {
-      f.fail("current", "the flume's current (" + std::to_string(s.current) +
+      f.fail("current", "the flume's current (" + number_text(s.current) +
                             " m/s) and the target's Eulerian current must agree (give the target \"current\": "
                             "\"eulerian\" and \"current_value\" equal to it; airy and irregular targets carry none)");
     }
@@ -202,12 +203,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
              "\"eulerian\" (the default)");
     }
   }
-  double period = 0.0;  // regular waves' T, or a spectrum's peak period
-  for (const char* key : {"T", "Tp"}) {
-    if (period == 0.0 && target_desc.contains(key) && target_desc[key].is_number()) {
-      period = target_desc[key].get<double>();
-    }
-  }
+  const double period = target ? target->period().value_or(0.0) : 0.0;
   s.ramp.duration = f.number_or("ramp", 2.0 * period);
   if (!(s.ramp.duration >= 0.0 && s.ramp.duration < 1e6)) f.fail("ramp", "must be >= 0 [s]");
 
@@ -232,7 +228,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   const double bytes = 8.0 * grid.nx * grid.nz * (2.0 * (s.solver.restart + 1) + 20.0) +
                        8.0 * 3.0 * grid.nx * grid.nz * grid.nz;
   if (bytes > 2e9) {
-    f.fail("solver", "this grid and restart need about " + std::to_string(bytes / 1e9) +
+    f.fail("solver", "this grid and restart need about " + number_text(bytes / 1e9) +
                          " GB; use fewer columns, levels or a smaller restart");
   }
 

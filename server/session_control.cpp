@@ -1,0 +1,144 @@
+// SessionLogic: the control commands (PROTOCOL.md §5.3 and §8, "Control"): status, swap_source
+// and shutdown, for the sender's own session or, through the broker, for another one.
+#include <string>
+
+#include "common/format.hpp"
+#include "common/input_error.hpp"
+#include "common/json_fields.hpp"
+#include "common/log.hpp"
+#include "protocol/rules.hpp"
+#include "server/active_absorption.hpp"
+#include "server/recorder.hpp"
+#include "server/session_logic.hpp"
+#include "server/two_way_coupling.hpp"
+
+namespace wavebroker::server {
+namespace {
+
+nlohmann::json refused(const std::string& command, const std::string& why) {
+  return {{"command", command}, {"ok", false}, {"error", why}};
+}
+
+}  // namespace
+
+Outcome SessionLogic::on_control(protocol::ByteSpan payload) {
+  const protocol::Control c = protocol::decode_control(payload);  // keys and types checked
+  const std::string command = c.body.at("command").get<std::string>();
+  if (command == "shutdown") {
+    logger("session")->warn("session {}: {} asked the broker to shut down", id_,
+                            ready() ? "client " + excerpt(hello_.client_name) : std::string("a control connection"));
+    if (record_) record_->add_event(t_next_, "shutdown requested by the client");
+    finish("client asked for shutdown");
+    // This session's bye goes out now, after its control_reply; the others get theirs from the
+    // broker's shutdown.
+    const protocol::ControlReply reply{{{"command", "shutdown"}, {"ok", true}}};
+    return {{protocol::frame(reply), protocol::frame(protocol::Bye{"shutdown"})},
+            After::shutdown_broker};
+  }
+  const bool for_other = c.body.contains("session") && !(c.body["session"] == id_ && ready());
+  nlohmann::json reply;
+  if (for_other || (!ready() && command == "status")) {
+    reply = config_.broker_control ? config_.broker_control(c.body) : refused(command, "no broker to ask");
+  } else {
+    reply = local_control(c.body);
+  }
+  return {{protocol::frame(protocol::ControlReply{reply})}};
+}
+
+nlohmann::json SessionLogic::local_control(const nlohmann::json& body) {
+  const std::string command = body.value("command", "");
+  if (!ready()) {
+    return refused(command, "session " + std::to_string(id_) + " has not said hello: send hello "
+                            "first, or name a running session with \"session\"");
+  }
+  if (command == "status") return status();
+  if (command == "swap_source") return swap_source(body);
+  return refused(command, "not a per-session command");
+}
+
+nlohmann::json SessionLogic::summary() const {
+  return {{"session_id", id_},
+          {"client_name", hello_.client_name},
+          {"ready", ready()},
+          {"step", next_step_},
+          {"t", t_next_},
+          {"source", source_ ? source_->describe().value("kind", "?") : "none"}};
+}
+
+nlohmann::json SessionLogic::status() const {
+  nlohmann::json reply = {{"command", "status"},
+                          {"ok", true},
+                          {"session_id", id_},
+                          {"step", next_step_},
+                          {"t", t_next_},
+                          {"source", source_->describe()},
+                          {"open_sessions", config_.live_sessions ? config_.live_sessions() : 1}};
+  if (absorption_) {
+    reply["absorption"] = {{"gain_per_s", absorption_->gain()},
+                           {"corrected_steps", absorption_->corrected_steps()},
+                           {"skipped_non_finite", absorption_->skipped_non_finite()}};
+  }
+  if (two_way_) {
+    reply["two_way"] = {{"blends", two_way_->stats().blends},
+                        {"skipped", two_way_->stats().skipped},
+                        {"largest_change", two_way_->stats().largest_change},
+                        {"mean_lag", two_way_->stats().mean_lag()}};
+  }
+  return reply;
+}
+
+nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
+  nlohmann::json reply = {{"command", "swap_source"}};
+  try {
+    const JsonFields f(body, "control");
+    auto next = make_session_source(f.object("source"), hello_.scene, "control.source");
+    // Default: one period of the new source (of the old one if the new has none).
+    const double fade_time =
+        f.number_or("fade_time", next->period().value_or(source_->period().value_or(config_.default_fade_time)));
+    if (!protocol::kFadeTime.holds(fade_time)) {
+      f.fail("fade_time", number_text(fade_time) + " s lies outside [" +
+                              number_text(protocol::kFadeTime.lo) + ", " + number_text(protocol::kFadeTime.hi) + "] s");
+    }
+    // Each level of nesting doubles the cost of a step, so at most three fades run at once.
+    if (fade_ && fade_->nesting() >= 3) {
+      f.fail("source", "three swaps are already fading; wait until t = " +
+                           number_text(fade_->describe()["t0"].get<double>() +
+                                    fade_->describe()["fade_time"].get<double>()) + " s");
+    }
+    if (two_way_ && !attach_two_way(*next)) {
+      logger("session")->warn("session {}: the new source is not the fnpf model: two-way coupling "
+                              "stops when the cross-fade ends", id_);
+    }
+    next->advance_to(t_next_);
+    const nlohmann::json advice = described_with_advice(*next, id_);
+    start_fade(std::move(next), fade_time);
+    reply["ok"] = true;
+    reply["t_from"] = t_next_;
+    reply["t_to"] = t_next_ + fade_time;
+    reply["source"] = source_->describe();
+    reply["warnings"] = advice.value("warnings", nlohmann::json::array());
+    if (record_) record_->add_event(t_next_, "swap_source: " + body.dump());
+    logger("session")->info("session {}: swapping source over {} s from t = {} s", id_, fade_time,
+                            t_next_);
+  } catch (const InputError& e) {
+    reply["ok"] = false;
+    reply["error"] = e.what();
+    logger("session")->warn("session {}: swap_source rejected: {}", id_, e.what());
+  } catch (const std::exception& e) {  // the new source failed while reaching t (e.g. a model
+    reply["ok"] = false;               // that went unstable): the old one keeps serving
+    reply["error"] = "control.source: the new source failed to reach t = " + number_text(t_next_) +
+                     " s: " + user_message(e, "building the new source");
+    logger("session")->warn("session {}: swap_source rejected: {}", id_, reply["error"].get<std::string>());
+  }
+  return reply;
+}
+
+// A swap during a fade fades from the current blend (the running CrossFade), so the served field
+// stays continuous; the inner fade is dropped when the outer one finishes.
+void SessionLogic::start_fade(waves::WaveSourcePtr next, double fade_time) {
+  auto fade = std::make_unique<waves::CrossFade>(std::move(source_), std::move(next), t_next_, fade_time);
+  fade_ = fade.get();
+  source_ = std::move(fade);
+}
+
+}  // namespace wavebroker::server
