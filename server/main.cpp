@@ -116,31 +116,28 @@ int control(const std::string& command, const CtlArgs& a) {
   return reply.value("ok", false) ? 0 : 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "wavebroker: coupling broker between wave sources and an SPH solver.\n"
-      "Without a subcommand it serves each client session (hello, steps, bye) with boundary values\n"
-      "from its wave source, records every exchanged value to HDF5, and stops cleanly on\n"
-      "SIGINT/SIGTERM."};
-  app.require_subcommand(0, 1);
+struct ServeArgs {
   server::BrokerOptions opt;
   std::string source_text, log_level = "info", port_file;
+};
+
+void add_serve_options(CLI::App& app, ServeArgs& a) {
+  server::BrokerOptions& opt = a.opt;
   app.add_option("--port", opt.port, "TCP port to listen on (0: any free port)")->capture_default_str();
   app.add_option("--bind", opt.bind, "address to bind; 127.0.0.1 keeps it local")->capture_default_str();
   app.add_option("--record", opt.record_path, "HDF5 file for everything exchanged (truncated at start)");
   app.add_option("--flush-interval", opt.flush_interval, "seconds between record flushes to disk")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--source", source_text,
+  app.add_option("--source", a.source_text,
                  "default wave-source spec, JSON text or a file (FILE.json or @FILE.json), used when a "
                  "client's hello names none; checked at start (default: {\"kind\":\"stokes5\",\"H\":0.1,"
                  "\"T\":1.2,\"ramp_periods\":2})");
   app.add_option("--fade-time", opt.default_fade_time,
                  "cross-fade seconds of a swap_source that gives none, when neither source has a "
                  "period (default: one period of the new source)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--hello-timeout", opt.limits.hello_timeout, "seconds a new connection has to say hello")
+      ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
+  app.add_option("--hello-timeout", opt.limits.hello_timeout,
+                 "seconds a new connection has to say hello, counted from connecting")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--idle-timeout", opt.limits.idle_timeout, "seconds a session may stay silent between frames")
       ->check(CLI::PositiveNumber)->capture_default_str();
@@ -152,29 +149,30 @@ int main(int argc, char** argv) {
                  "seconds per live accuracy check (0: one period of the source)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--check-h-over-dp", opt.check_h_over_dp,
-                 "the checks compare errors with h = this x the client's dp")
+                 "the record keeps the checks' errors against h = this x the client's dp")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--port-file", port_file, "write the port actually bound to this file (for --port 0)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, critical or off")
+  app.add_option("--port-file", a.port_file, "write the port actually bound to this file (for --port 0)");
+  app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
+}
 
-  SampleArgs sa;
-  auto* sample_cmd = app.add_subcommand(
+CLI::App* add_sample_command(CLI::App& app, SampleArgs& sa) {
+  auto* cmd = app.add_subcommand(
       "sample", "print a wave source as CSV (t,eta,u@z...,w@z...) at one x; empty cells above the surface");
-  sample_cmd->add_option("--spec", sa.spec, "wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
-  sample_cmd->add_option("--x", sa.x, "position(s) along the flume [m], X or X1,X2,... (several: a column x follows t)")->capture_default_str();
-  sample_cmd->add_option("--t", sa.t, "times T0:T1:DT [s]")->capture_default_str();
-  sample_cmd->add_option("--z", sa.z, "levels z1,z2,... [m] up from still water (negatives: --z=-0.2,-0.1 or --z -0.2,-0.1)");
-  sample_cmd->add_option("--depth", sa.depth, "water depth [m] (or \"depth\" in the spec)");
-  sample_cmd->add_option("--g", sa.g, "gravity [m/s^2]")->capture_default_str();
+  cmd->add_option("--spec", sa.spec, "wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
+  cmd->add_option("--x", sa.x, "position(s) along the flume [m], X or X1,X2,... (several: a column x follows t)")->capture_default_str();
+  cmd->add_option("--t", sa.t, "times T0:T1:DT [s]")->capture_default_str();
+  cmd->add_option("--z", sa.z, "levels z1,z2,... [m] up from still water (negatives: --z=-0.2,-0.1 or --z -0.2,-0.1)");
+  cmd->add_option("--depth", sa.depth, "water depth [m] (or \"depth\" in the spec)");
+  cmd->add_option("--g", sa.g, "gravity [m/s^2]")->capture_default_str();
+  return cmd;
+}
 
-  std::string plan_spec;
-  auto* plan_cmd = app.add_subcommand(
-      "plan", "propose an SPH domain, dp, buffers, gauges, wave theory, FNPF grid and coupling step for a "
-              "scene, with the estimated particles and run time (JSON on stdout, a summary on stderr)");
-  plan_cmd->add_option("--spec", plan_spec, "scene: JSON text or a file (FILE.json or @FILE.json; docs/planning.md)")->required();
+struct CtlCommands {
+  CLI::App *status = nullptr, *swap = nullptr, *shutdown = nullptr;
+};
 
-  CtlArgs ca;
+CtlCommands add_ctl_commands(CLI::App& app, CtlArgs& ca) {
   auto* ctl = app.add_subcommand("ctl", "control a running broker");
   ctl->require_subcommand(1);
   auto common = [&ca](CLI::App* c) {
@@ -182,31 +180,57 @@ int main(int argc, char** argv) {
     c->add_option("--port", ca.port, "broker port")->capture_default_str();
     c->add_option("--timeout", ca.timeout, "seconds to wait for the answer")->capture_default_str();
   };
-  auto* ctl_status = ctl->add_subcommand("status", "list the open sessions, or one with --session");
-  common(ctl_status);
-  ctl_status->add_option("--session", ca.session, "session id");
-  auto* ctl_swap = ctl->add_subcommand("swap", "swap a session's wave source, cross-faded");
-  common(ctl_swap);
-  ctl_swap->add_option("--session", ca.session, "session id (see ctl status)")->required();
-  ctl_swap->add_option("--spec", ca.spec, "new wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
-  ctl_swap->add_option("--fade-time", ca.fade_time, "cross-fade seconds (default: one period)");
-  auto* ctl_shutdown = ctl->add_subcommand("shutdown", "stop the broker (every session gets bye)");
-  common(ctl_shutdown);
+  CtlCommands c;
+  c.status = ctl->add_subcommand("status", "list the open sessions, or one with --session");
+  common(c.status);
+  c.status->add_option("--session", ca.session, "session id");
+  c.swap = ctl->add_subcommand("swap", "swap a session's wave source, cross-faded");
+  common(c.swap);
+  c.swap->add_option("--session", ca.session, "session id (see ctl status)")->required();
+  c.swap->add_option("--spec", ca.spec, "new wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
+  c.swap->add_option("--fade-time", ca.fade_time, "cross-fade seconds in [0, 3600] (default: one period)");
+  c.shutdown = ctl->add_subcommand("shutdown", "stop the broker (every session gets bye)");
+  common(c.shutdown);
+  return c;
+}
+
+int plan(const std::string& spec) {
+  const nlohmann::json plan = server::plan_scene(server::json_argument(spec, "--spec"));
+  std::cout << plan.dump(2) << "\n";
+  std::cerr << server::plan_summary(plan);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "wavebroker: coupling broker between wave sources and an SPH solver.\n"
+      "Without a subcommand it serves each client session (hello, steps, bye) with boundary values\n"
+      "from its wave source, records every exchanged value to HDF5, and stops cleanly on\n"
+      "SIGINT/SIGTERM."};
+  app.require_subcommand(0, 1);
+  ServeArgs serve_args;
+  add_serve_options(app, serve_args);
+  SampleArgs sa;
+  CLI::App* sample_cmd = add_sample_command(app, sa);
+  std::string plan_spec;
+  auto* plan_cmd = app.add_subcommand(
+      "plan", "propose an SPH domain, dp, buffers, gauges, wave theory, FNPF grid and coupling step for a "
+              "scene, with the estimated particles and run time (JSON on stdout, a summary on stderr)");
+  plan_cmd->add_option("--spec", plan_spec, "scene: JSON text or a file (FILE.json or @FILE.json; docs/planning.md)")->required();
+  CtlArgs ca;
+  const CtlCommands ctl = add_ctl_commands(app, ca);
 
   CLI11_PARSE(app, argc, argv);
   try {
-    spdlog::set_level(parse_log_level(log_level));
+    spdlog::set_level(parse_log_level(serve_args.log_level));
     if (*sample_cmd) return sample(sa);
-    if (*plan_cmd) {
-      const nlohmann::json plan = server::plan_scene(server::json_argument(plan_spec, "--spec"));
-      std::cout << plan.dump(2) << "\n";
-      std::cerr << server::plan_summary(plan);
-      return 0;
-    }
-    if (*ctl_status) return control("status", ca);
-    if (*ctl_swap) return control("swap_source", ca);
-    if (*ctl_shutdown) return control("shutdown", ca);
-    return serve(opt, source_text, port_file);
+    if (*plan_cmd) return plan(plan_spec);
+    if (*ctl.status) return control("status", ca);
+    if (*ctl.swap) return control("swap_source", ca);
+    if (*ctl.shutdown) return control("shutdown", ca);
+    return serve(serve_args.opt, serve_args.source_text, serve_args.port_file);
   } catch (const std::exception& e) {
     logger("broker")->critical("{}", user_message(e, "starting up"));
     return 1;

@@ -14,8 +14,9 @@
 //       samples, non_finite [u64], rms_error, max_error, mean_error, rms_target,
 //       H_measured, H_target [m], k_d [-]                                             M x n_gauge
 //
-// Every dataset has a "units" attribute (docs/recording.md). Rows are buffered in memory and written in batches by flush(), which ends with H5Fflush; between
-// flushes no HDF5 call touches the file, so a broker killed at any moment leaves a readable file
+// Every dataset has a "units" attribute (docs/recording.md). Rows are buffered in memory and
+// written in batches by flush(), which ends with H5Fflush; between flushes no HDF5 call touches
+// the file, so a broker killed at any moment leaves a readable file
 // holding everything up to the last flush (the broker flushes every --flush-interval seconds, at
 // session end and at shutdown). Not thread-safe: the broker runs it on its single I/O thread.
 

@@ -310,32 +310,13 @@ void refuse_in_paddle_mode(const JsonFields& f, std::initializer_list<std::strin
   }
 }
 
-}  // namespace
-
-WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
-  f.only({"kind", "file", "format", "time_column", "column", "paddle_column", "scale",
-          "time_offset", "x_gauge", "f_min", "f_max", "direction", "depth", "taper", "time_dataset",
-          "dataset"});
-  check_scene_depth(f, depth);
-  ReplayParams p;
-  p.depth = depth;
-  p.g = g;
-  p.file = f.string("file");
-  const bool paddle = f.has("paddle_column");
-  if (paddle && f.has("column")) {
-    f.fail("paddle_column",
-           "give either column (surface elevation) or paddle_column (paddle displacement), "
-           "not both");
-  }
-  p.input = paddle ? ReplayInput::paddle : ReplayInput::eta;
-  const char* value_key = paddle ? "paddle_column" : "column";
-
+// The record the spec names (text or HDF5), with its columns, scale and offset.
+TimeSeries read_record(const JsonFields& f, ReplayParams& p, const char* value_key) {
   std::string format = f.string_or("format", "auto");
   if (format != "auto" && format != "text" && format != "hdf5") {
     f.fail("format", excerpt(format) + " is not \"auto\", \"text\" or \"hdf5\"");
   }
   if (format == "auto") format = looks_like_hdf5(p.file) ? "hdf5" : "text";
-
   SeriesColumns columns;
   if (f.has("time_column")) columns.time = column_ref(f, "time_column");
   if (f.has(value_key)) {
@@ -349,18 +330,16 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
   columns.scale = f.number_or("scale", 1.0);
   if (columns.scale == 0.0) f.fail("scale", "must not be zero");
   columns.time_offset = f.number_or("time_offset", 0.0);
-
   if (format == "hdf5" && !f.has("dataset")) {
     f.fail("dataset", "missing: name the HDF5 dataset holding the signal (or the table)");
   }
   TimeSeries series;
   try {
     if (format == "hdf5") {
-      series =
-          read_hdf5_series(p.file, {f.string("dataset"), f.string_or("time_dataset", "")}, columns);
+      series = read_hdf5_series(p.file, {f.string("dataset"), f.string_or("time_dataset", "")}, columns);
     } else {
       for (const char* key : {"dataset", "time_dataset"}) {
-        if (f.has(key)) f.fail(key, "is for HDF5 files only; " + p.file + " is read as text");
+        if (f.has(key)) f.fail(key, "is for HDF5 files only; " + excerpt(p.file, 256) + " is read as text");
       }
       series = read_text_series(p.file, columns);
     }
@@ -371,13 +350,13 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
     f.fail("file", series.origin + " has only " + std::to_string(series.t.size()) +
                        " usable samples; at least 4 are needed");
   }
+  return series;
+}
+
+// eta mode's keys: the gauge's place, the direction, the band [f_min, f_max] and the taper.
+void read_transfer(const JsonFields& f, ReplayParams& p, const TimeSeries& series) {
   const double duration = series.duration();
   const double dt = series.median_step();
-
-  if (paddle) {
-    refuse_in_paddle_mode(f, {"x_gauge", "f_min", "f_max", "direction", "taper"});
-    return std::make_unique<ReplayWave>(series, p);
-  }
   p.x_gauge = f.number("x_gauge");
   p.direction = direction_key(f);
   const double nyquist = 0.5 / dt;
@@ -390,8 +369,7 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
     if (!(*p.f_max > p.f_min.value_or(0.0))) f.fail("f_max", "must exceed f_min");
     if (*p.f_max > nyquist * (1.0 + 1e-9)) {
       f.fail("f_max", "is " + number_text(*p.f_max) + " Hz, above the Nyquist frequency " +
-                          number_text(nyquist) + " Hz of the " + number_text(dt) +
-                          " s sampling");
+                          number_text(nyquist) + " Hz of the " + number_text(dt) + " s sampling");
     }
   }
   if (p.f_min && *p.f_min >= nyquist) {
@@ -403,13 +381,17 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
       f.fail("taper", "must be between 0 and half the record (" + number_text(duration) + " s)");
     }
   }
+}
+
+WaveSourcePtr make_eta_replay(const JsonFields& f, const ReplayParams& p, const TimeSeries& series,
+                              const char* value_key) {
   // A trough below the bed leaves no water column (and breaks the stretching d + eta > 0).
   const double mean =
       std::accumulate(series.v.begin(), series.v.end(), 0.0) / static_cast<double>(series.v.size());
   const double lowest = *std::min_element(series.v.begin(), series.v.end()) - mean;
-  if (!(lowest > -depth)) {
+  if (!(lowest > -p.depth)) {
     f.fail(value_key, "the record reaches eta = " + number_text(lowest) +
-                          " m about its mean, at or below the bed (-" + number_text(depth) +
+                          " m about its mean, at or below the bed (-" + number_text(p.depth) +
                           " m): check scale (units)");
   }
   std::unique_ptr<ReplayWave> wave;
@@ -430,6 +412,34 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
                         number_text(wave->f_max()) + "] Hz holds no component of the record");
   }
   return wave;
+}
+
+}  // namespace
+
+WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
+  f.only({"kind", "file", "format", "time_column", "column", "paddle_column", "scale",
+          "time_offset", "x_gauge", "f_min", "f_max", "direction", "depth", "taper", "time_dataset",
+          "dataset"});
+  check_scene_depth(f, depth);
+  ReplayParams p;
+  p.depth = depth;
+  p.g = g;
+  p.file = f.string("file");
+  const bool paddle = f.has("paddle_column");
+  if (paddle && f.has("column")) {
+    f.fail("paddle_column",
+           "give either column (surface elevation) or paddle_column (paddle displacement), "
+           "not both");
+  }
+  p.input = paddle ? ReplayInput::paddle : ReplayInput::eta;
+  const char* value_key = paddle ? "paddle_column" : "column";
+  const TimeSeries series = read_record(f, p, value_key);
+  if (paddle) {
+    refuse_in_paddle_mode(f, {"x_gauge", "f_min", "f_max", "direction", "taper"});
+    return std::make_unique<ReplayWave>(series, p);
+  }
+  read_transfer(f, p, series);
+  return make_eta_replay(f, p, series, value_key);
 }
 
 }  // namespace wavebroker::waves

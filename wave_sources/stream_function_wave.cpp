@@ -191,79 +191,63 @@ Eigen::VectorXd linear_guess(const FourierWaveInput& in, double H, const Layout&
   return z;
 }
 
-}  // namespace
+// Height stepping (Fenton 1988): solve for H/n_s, 2H/n_s, ..., H, starting each step from the
+// linear extrapolation 2 z_{s-1} - z_{s-2} of the two previous solutions. The number of steps
+// grows with the steepness relative to the highest wave, 1 + 20 (H/H_max)^2 (the heuristic
+// in Fenton's program), with the linear wavelength standing in when the period is given.
+int height_steps(const FourierWaveInput& in) {
+  if (in.height_steps > 0) return in.height_steps;
+  const double lambda = in.wavelength > 0.0
+                            ? in.wavelength
+                            : 2.0 * kPi / linear_wavenumber(in.T, in.depth, in.g, in.current);
+  const double ratio = in.H / highest_wave(lambda, in.depth);
+  // Capped: beyond H_max the solve fails anyway, and the broker's I/O thread must not stall.
+  return std::clamp(1 + static_cast<int>(std::ceil(20.0 * ratio * ratio)), 2, 40);
+}
 
-FourierSolution solve_fourier_wave(const FourierWaveInput& in) {
-  if (!(in.H > 0.0) || !(in.depth > 0.0) || !(in.g > 0.0)) {
-    throw std::invalid_argument("stream-function wave: H, depth and g must be positive");
-  }
-  if (!(in.wavelength > 0.0) && !(in.T > 0.0)) {
-    throw std::invalid_argument("stream-function wave: give a positive period or wavelength");
-  }
-  if (in.N < kMinModes || in.N > kMaxModes) {
-    throw std::invalid_argument("stream-function wave: N must be in 4..64");
-  }
-  Equations eqs(in.N);
+// Newton's method on the equations at one height step, from z; returns the iterations taken.
+// Throws std::runtime_error when it diverges or does not converge.
+int newton(Equations& eqs, const StepTarget& target, Eigen::VectorXd& z, int step, int steps) {
   const Layout& L = eqs.layout();
-  const int n = L.size();
-
-  // Height stepping (Fenton 1988): solve for H/n_s, 2H/n_s, ..., H, starting each step from the
-  // linear extrapolation 2 z_{s-1} - z_{s-2} of the two previous solutions. The number of steps
-  // grows with the steepness relative to the highest wave, 1 + 20 (H/H_max)^2 (the heuristic
-  // in Fenton's program), with the linear wavelength standing in when the period is given.
-  int steps = in.height_steps;
-  if (steps <= 0) {
-    const double lambda = in.wavelength > 0.0
-                              ? in.wavelength
-                              : 2.0 * kPi / linear_wavenumber(in.T, in.depth, in.g, in.current);
-    const double ratio = in.H / highest_wave(lambda, in.depth);
-    // Capped: beyond H_max the solve fails anyway, and the broker's I/O thread must not stall.
-    steps = std::clamp(1 + static_cast<int>(std::ceil(20.0 * ratio * ratio)), 2, 40);
-  }
+  const FourierWaveInput& in = *target.in;
   constexpr int kMaxIterations = 60;  // per step; ~10 suffice for ordinary waves (Fenton 1988)
-
-  Eigen::VectorXd z = linear_guess(in, in.H / steps, L), previous, before;
-  Eigen::VectorXd r(n), dz(n);
-  Eigen::MatrixXd J(n, n);
-  int total_iterations = 0;
-  for (int step = 1; step <= steps; ++step) {
-    const StepTarget target{&in, in.H * step / steps};
-    if (step >= 3) z = 2.0 * previous - before;  // extrapolation in height
-    bool converged = false, diverged = false;
-    double residual_norm = 0.0;
-    for (int it = 0; it < kMaxIterations && !converged && !diverged; ++it) {
-      eqs.residual(target, z, r);
-      residual_norm = r.lpNorm<Eigen::Infinity>();
-      // Stop on a round-off-level residual (the equations are O(1), R ~ kd + c^2/2 the
-      // largest term) or on a negligible correction. With many modes the system is
-      // ill-conditioned enough that the corrections stall at ~1e-11 while the residual is
-      // already ~1e-15, so both tests are needed.
-      if (residual_norm <= 1e-13 * (1.0 + std::abs(z[L.R]))) {
-        converged = true;
-        break;
-      }
-      eqs.jacobian(target, z, J);
-      dz = J.partialPivLu().solve(-r);
-      z += dz;
-      ++total_iterations;
-      bool sane = z.allFinite() && z[L.kd] > 0.0;
-      for (int m = 0; sane && m <= in.N; ++m) sane = z[L.eta(m)] > 0.0;  // surface above bed
-      diverged = !sane;
-      converged = !diverged &&
-                  dz.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + z.lpNorm<Eigen::Infinity>());
+  Eigen::VectorXd r(L.size()), dz(L.size());
+  Eigen::MatrixXd J(L.size(), L.size());
+  bool converged = false, diverged = false;
+  double residual_norm = 0.0;
+  int iterations = 0;
+  for (int it = 0; it < kMaxIterations && !converged && !diverged; ++it) {
+    eqs.residual(target, z, r);
+    residual_norm = r.lpNorm<Eigen::Infinity>();
+    // Stop on a round-off-level residual (the equations are O(1), R ~ kd + c^2/2 the
+    // largest term) or on a negligible correction. With many modes the system is
+    // ill-conditioned enough that the corrections stall at ~1e-11 while the residual is
+    // already ~1e-15, so both tests are needed.
+    if (residual_norm <= 1e-13 * (1.0 + std::abs(z[L.R]))) {
+      converged = true;
+      break;
     }
-    if (!converged) {
-      std::ostringstream msg;
-      msg << "Newton " << (diverged ? "diverged" : "did not converge") << " at height step "
-          << step << " of " << steps << " (H = " << target.H << " m of " << in.H
-          << " m, N = " << in.N << ")";
-      if (!diverged) msg << " in " << kMaxIterations << " iterations, residual " << residual_norm;
-      throw std::runtime_error(msg.str());
-    }
-    before = previous;
-    previous = z;
+    eqs.jacobian(target, z, J);
+    dz = J.partialPivLu().solve(-r);
+    z += dz;
+    ++iterations;
+    bool sane = z.allFinite() && z[L.kd] > 0.0;
+    for (int m = 0; sane && m <= in.N; ++m) sane = z[L.eta(m)] > 0.0;  // surface above bed
+    diverged = !sane;
+    converged = !diverged && dz.lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + z.lpNorm<Eigen::Infinity>());
   }
+  if (!converged) {
+    std::ostringstream msg;
+    msg << "Newton " << (diverged ? "diverged" : "did not converge") << " at height step " << step
+        << " of " << steps << " (H = " << target.H << " m of " << in.H << " m, N = " << in.N << ")";
+    if (!diverged) msg << " in " << kMaxIterations << " iterations, residual " << residual_norm;
+    throw std::runtime_error(msg.str());
+  }
+  return iterations;
+}
 
+// The dimensional solution from the converged unknowns z.
+FourierSolution solution_from(const FourierWaveInput& in, const Layout& L, const Eigen::VectorXd& z) {
   FourierSolution s;
   s.depth = in.depth;
   s.g = in.g;
@@ -296,6 +280,34 @@ FourierSolution solve_fourier_wave(const FourierWaveInput& in) {
     }
     s.E[j] = 2.0 * sum / in.N * ((j == 0 || j == in.N) ? 0.5 : 1.0);
   }
+  return s;
+}
+
+}  // namespace
+
+FourierSolution solve_fourier_wave(const FourierWaveInput& in) {
+  if (!(in.H > 0.0) || !(in.depth > 0.0) || !(in.g > 0.0)) {
+    throw std::invalid_argument("stream-function wave: H, depth and g must be positive");
+  }
+  if (!(in.wavelength > 0.0) && !(in.T > 0.0)) {
+    throw std::invalid_argument("stream-function wave: give a positive period or wavelength");
+  }
+  if (in.N < kMinModes || in.N > kMaxModes) {
+    throw std::invalid_argument("stream-function wave: N must be in 4..64");
+  }
+  Equations eqs(in.N);
+  const Layout& L = eqs.layout();
+  const int steps = height_steps(in);
+  Eigen::VectorXd z = linear_guess(in, in.H / steps, L), previous, before;
+  int total_iterations = 0;
+  for (int step = 1; step <= steps; ++step) {
+    if (step >= 3) z = 2.0 * previous - before;  // extrapolation in height
+    total_iterations += newton(eqs, StepTarget{&in, in.H * step / steps}, z, step, steps);
+    before = previous;
+    previous = z;
+  }
+  FourierSolution s = solution_from(in, L, z);
+  Eigen::VectorXd r(L.size());
   eqs.residual(StepTarget{&in, in.H}, z, r);
   s.residual = r.lpNorm<Eigen::Infinity>();
   s.height_steps = steps;

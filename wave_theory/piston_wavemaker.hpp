@@ -6,8 +6,7 @@
 //
 //   H / S = m1 = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd),     X1(t) = (S / 2) sin(omega t)
 //
-// with k from the linear dispersion relation (dispersion.hpp). At d = 0.4 m, T = 1.2 s,
-// H = 0.1 m: S = 0.08066 m, the stroke DualSPHysics logs (shared/notes/dualsphysics.md 4).
+// with k from the linear dispersion relation (dispersion.hpp).
 //
 // Second order (Madsen 1971, as DualSPHysics writes it: Altomare et al. 2017, Coastal Eng. 127):
 // the paddle adds a double-frequency motion that cancels the spurious free second harmonic

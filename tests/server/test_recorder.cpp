@@ -103,7 +103,7 @@ TEST(Recorder, GaugeNamesAndUnitsAreRecorded) {
   for (const auto& [name, unit] : expected) EXPECT_EQ(units_of(f, g + name), unit) << name;
   // ... and no dataset of the group goes without.
   std::size_t datasets = 0;
-  for (const std::string group : {g, g + "checks/"}) {
+  for (const std::string& group : {g, g + "checks/"}) {
     H5::Group grp = f.openGroup(group);
     for (hsize_t i = 0; i < grp.getNumObjs(); ++i) {
       if (grp.getObjTypeByIdx(i) != H5G_DATASET) continue;

@@ -4,8 +4,8 @@
 // linearised Laplace operator with 3-point stencils. With blocks L_i, D_i, U_i:
 //   S_0 = D_0,  C_i = S_i^-1 U_i,  S_i+1 = D_i+1 - L_i+1 C_i                        (factorise)
 //   y_i = S_i^-1 b_i - (S_i^-1 L_i) y_i-1,  x_i = y_i - C_i x_i+1                   (solve)
-// with S_i^-1 kept as dense m x m matrices: 3 m^2 multiply-adds per column and solve, several
-// times cheaper than a general sparse LU's triangular solves here (measured in bench/).
+// with S_i^-1 kept as dense m x m matrices: 3 m^2 multiply-adds per column and solve.
+// Decision: cheaper than a general sparse LU's triangular solves for these operators (bench/).
 // No pivoting across columns: meant for the block-diagonally dominant operators it serves.
 
 #include <vector>

@@ -40,8 +40,8 @@ enum class LaplaceMethod { gmres, direct };
 
 struct LaplaceSolverSettings {
   LaplaceMethod method = LaplaceMethod::gmres;
-  double tolerance = 1e-6;      ///< relative residual ||b - A phi|| / ||b|| (1e-8 changes eta
-                                ///< at x = 9 m of the flume case by < 1e-4 of H, costs 40 % more)
+  double tolerance = 1e-6;      ///< relative residual ||b - A phi|| / ||b||; a tighter one
+                                ///< changes eta by far less than the discretisation error
   int restart = 20;
   int max_iterations = 200;     ///< per solve; not converging is an error
   int preconditioner_width = 3; ///< stencil width of the factorised operator (3: 2nd order)

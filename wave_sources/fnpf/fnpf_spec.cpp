@@ -95,18 +95,8 @@ BreakingFilterSettings read_breaking(const JsonFields& parent) {
   return s;
 }
 
-}  // namespace
-
-WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
-  f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
-          "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
-          "solver", "smoothing", "breaking", "record", "current", "max_catch_up"});
-  if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
-    f.fail("depth", "differs from the scene's depth " + number_text(depth) + " m");
-  }
-  FnpfSettings s;
-  s.g = g;
-  SigmaGridSpec& grid = s.grid;
+// The sigma grid; returns the finite-difference order.
+int read_grid(const JsonFields& f, SigmaGridSpec& grid) {
   grid.x0 = f.number_or("x0", 0.0);
   if (!(std::abs(grid.x0) <= 1e6)) f.fail("x0", "must be within +-1e6 m");
   grid.length = f.number("length");
@@ -140,17 +130,11 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     f.fail("clustering", "must be \"sine\" (towards the surface) or \"uniform\"");
   }
   grid.clustered = clustering == "sine";
-  s.bathymetry = f.has("bathymetry")
-                     ? make_bathymetry(f.object("bathymetry"), depth, f.path("bathymetry"))
-                     : make_bathymetry({{"kind", "flat"}}, depth, f.path("bathymetry"));
-  s.linear = f.has("linear") && f.any("linear").is_boolean() ? f.any("linear").get<bool>() : false;
-  if (f.has("linear") && !f.any("linear").is_boolean()) f.fail("linear", "expected true or false");
-  s.current = f.number_or("current", 0.0);
-  if (!(std::abs(s.current) <= 2.0)) f.fail("current", "must be within +-2 m/s");
-  if (s.current != 0.0 && s.linear) f.fail("current", "needs the nonlinear model (\"linear\": false)");
-  s.solver = read_solver(f);
-  s.smoothing = read_smoothing(f);
-  s.breaking = read_breaking(f);
+  return order;
+}
+
+void read_zones(const JsonFields& f, FnpfSettings& s) {
+  const SigmaGridSpec& grid = s.grid;
   const double x1 = grid.x0 + grid.length;
   if (f.has("generation")) s.zones.push_back(read_zone(f, "generation", true, grid.x0, x1));
   if (f.has("absorption")) s.zones.push_back(read_zone(f, "absorption", false, grid.x0, x1));
@@ -165,55 +149,62 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
       s.zones[1].x_end > s.zones[0].x_begin) {
     f.fail("absorption", "overlaps the generation zone");
   }
+}
 
-  WaveSourcePtr target;
-  nlohmann::json target_desc;
+// The generation zone's target source: over a flat bed at the scene's depth, with the flume's
+// current. Null without a generation zone.
+WaveSourcePtr read_target(const JsonFields& f, const FnpfSettings& s, double depth, double g) {
   if (f.has("target") != f.has("generation")) {
     f.fail(f.has("target") ? "target" : "generation",
            "a generation zone and a target source go together: give both or neither");
   }
-  if (f.has("target")) {
-    const RelaxationZoneSpec& zone = s.zones.front();
-    // Piecewise linear: flat over the zone iff flat at its ends and at every table point inside.
-    bool flat = std::abs(s.bathymetry(zone.x_begin) - depth) <= 1e-9 &&
-                std::abs(s.bathymetry(zone.x_end) - depth) <= 1e-9;
-    for (std::size_t j = 0; j < s.bathymetry.x.size(); ++j) {
-      const double xj = s.bathymetry.x[j];
-      if (xj > zone.x_begin && xj < zone.x_end && std::abs(s.bathymetry.h[j] - depth) > 1e-9) flat = false;
-    }
-    if (!flat) f.fail("generation", "the bed must be flat at the scene's depth over the generation zone");
-    const nlohmann::json& ts = f.object("target");
-    if (ts.contains("kind") && ts["kind"] == "fnpf") f.fail("target", "cannot itself be \"fnpf\"");
-    target = make_source(ts, depth, g, f.path("target"));
-    target_desc = target->describe();
-    const double target_current =
-        target_desc.contains("current_value") && target_desc["current_value"].is_number()
-            ? target_desc["current_value"].get<double>()
-            : 0.0;
-    if (std::abs(target_current - s.current) > 1e-9 ||
-        (s.current != 0.0 && !target_desc.contains("current_value"))) {
-      f.fail("current", "the flume's current (" + number_text(s.current) +
-                            " m/s) and the target's Eulerian current must agree (give the target \"current\": "
-                            "\"eulerian\" and \"current_value\" equal to it; airy and irregular targets carry none)");
-    }
-    if (target_desc.value("current", "") == "mass_transport") {
-      f.fail("target",
-             "\"current\": \"mass_transport\" gives the wave a return current that a closed flume "
-             "with an absorber does not carry (a phase error of several percent of T); use "
-             "\"eulerian\" (the default)");
-    }
+  if (!f.has("target")) return nullptr;
+  const RelaxationZoneSpec& zone = s.zones.front();
+  // Piecewise linear: flat over the zone iff flat at its ends and at every table point inside.
+  bool flat = std::abs(s.bathymetry(zone.x_begin) - depth) <= 1e-9 &&
+              std::abs(s.bathymetry(zone.x_end) - depth) <= 1e-9;
+  for (std::size_t j = 0; j < s.bathymetry.x.size(); ++j) {
+    const double xj = s.bathymetry.x[j];
+    if (xj > zone.x_begin && xj < zone.x_end && std::abs(s.bathymetry.h[j] - depth) > 1e-9) flat = false;
   }
+  if (!flat) f.fail("generation", "the bed must be flat at the scene's depth over the generation zone");
+  const nlohmann::json& ts = f.object("target");
+  if (ts.contains("kind") && ts["kind"] == "fnpf") f.fail("target", "cannot itself be \"fnpf\"");
+  WaveSourcePtr target = make_source(ts, depth, g, f.path("target"));
+  const nlohmann::json target_desc = target->describe();
+  const double target_current =
+      target_desc.contains("current_value") && target_desc["current_value"].is_number()
+          ? target_desc["current_value"].get<double>()
+          : 0.0;
+  if (std::abs(target_current - s.current) > 1e-9 ||
+      (s.current != 0.0 && !target_desc.contains("current_value"))) {
+    f.fail("current", "the flume's current (" + number_text(s.current) +
+                          " m/s) and the target's Eulerian current must agree (give the target \"current\": "
+                          "\"eulerian\" and \"current_value\" equal to it; airy and irregular targets carry none)");
+  }
+  if (target_desc.value("current", "") == "mass_transport") {
+    f.fail("target",
+           "\"current\": \"mass_transport\" gives the wave a return current that a closed flume "
+           "with an absorber does not carry (a phase error of several percent of T); use "
+           "\"eulerian\" (the default)");
+  }
+  return target;
+}
+
+// The ramp, the time step (given, or from a Courant number and the target's celerity) and the
+// memory the solver would need.
+void read_time_step(const JsonFields& f, FnpfSettings& s, const WaveSource* target, double g) {
+  const nlohmann::json target_desc = target ? target->describe() : nlohmann::json();
   const double period = target ? target->period().value_or(0.0) : 0.0;
   s.ramp.duration = f.number_or("ramp", 2.0 * period);
   if (!(s.ramp.duration >= 0.0 && s.ramp.duration < 1e6)) f.fail("ramp", "must be >= 0 [s]");
-
   double celerity = std::sqrt(g * s.bathymetry.max_depth());
   if (target_desc.contains("celerity")) {
     celerity = target_desc["celerity"].get<double>();
   } else if (target_desc.contains("wavelength") && period > 0.0) {
     celerity = target_desc["wavelength"].get<double>() / period;
   }
-  const double dx = grid.length / (grid.nx - 1);
+  const SigmaGridSpec& grid = s.grid;
   if (f.has("dt") && f.has("courant")) f.fail("dt", "give \"dt\" or \"courant\", not both");
   if (f.has("dt")) {
     s.dt = f.number("dt");
@@ -221,7 +212,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   } else {
     const double cr = f.number_or("courant", 0.8);
     if (!(cr >= 0.01 && cr <= 4.0)) f.fail("courant", "must be in [0.01, 4]");
-    s.dt = cr * dx / celerity;
+    s.dt = cr * (grid.length / (grid.nx - 1)) / celerity;
   }
   // GMRES keeps restart + 1 basis vectors and as many preconditioned ones; the block LU three
   // dense levels x levels blocks per column: refuse what would not fit in a few GB.
@@ -231,26 +222,60 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     f.fail("solver", "this grid and restart need about " + number_text(bytes / 1e9) +
                          " GB; use fewer columns, levels or a smaller restart");
   }
+}
 
+nlohmann::json describe_settings(const FnpfSettings& s, int order, double depth, const WaveSource* target) {
+  const SigmaGridSpec& grid = s.grid;
   nlohmann::json desc = {{"kind", "fnpf"},
                          {"depth", depth},
                          {"x0", grid.x0},
                          {"length", grid.length},
                          {"nx", grid.nx},
                          {"levels", grid.nz},
-                         {"dx", dx},
+                         {"dx", grid.length / (grid.nx - 1)},
                          {"dt", s.dt},
                          {"order", order},
                          {"unknowns", grid.nx * grid.nz},
                          {"linear", s.linear},
                          {"current", s.current},
                          {"ramp", s.ramp.duration}};
-  if (!target_desc.is_null()) {
+  if (target) {
+    const nlohmann::json target_desc = target->describe();
     desc["target"] = target_desc;
     for (const char* key : {"T", "H", "wavelength"}) {
       if (target_desc.contains(key)) desc[key] = target_desc[key];
     }
   }
+  return desc;
+}
+
+}  // namespace
+
+WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
+  f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
+          "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
+          "solver", "smoothing", "breaking", "record", "current", "max_catch_up"});
+  if (f.has("depth") && std::abs(f.number("depth") - depth) > 1e-9) {
+    f.fail("depth", "differs from the scene's depth " + number_text(depth) + " m");
+  }
+  FnpfSettings s;
+  s.g = g;
+  const int order = read_grid(f, s.grid);
+  s.bathymetry = f.has("bathymetry")
+                     ? make_bathymetry(f.object("bathymetry"), depth, f.path("bathymetry"))
+                     : make_bathymetry({{"kind", "flat"}}, depth, f.path("bathymetry"));
+  if (f.has("linear") && !f.any("linear").is_boolean()) f.fail("linear", "expected true or false");
+  s.linear = f.has("linear") && f.any("linear").get<bool>();
+  s.current = f.number_or("current", 0.0);
+  if (!(std::abs(s.current) <= 2.0)) f.fail("current", "must be within +-2 m/s");
+  if (s.current != 0.0 && s.linear) f.fail("current", "needs the nonlinear model (\"linear\": false)");
+  s.solver = read_solver(f);
+  s.smoothing = read_smoothing(f);
+  s.breaking = read_breaking(f);
+  read_zones(f, s);
+  WaveSourcePtr target = read_target(f, s, depth, g);
+  read_time_step(f, s, target.get(), g);
+  nlohmann::json desc = describe_settings(s, order, depth, target.get());
   std::string record_file;
   int record_every = 1;
   if (f.has("record")) {

@@ -11,7 +11,7 @@
 // absorption zone towards still water (eta_T = phi_T = 0). Both pin the level of the potential,
 // as OceanWave3D does: the interior then settles to the mean level (set-down) that balances
 // Bernoulli's equation between them instead of a mean current that grows with time (which a
-// "free" potential level in either zone gives: measured -0.07 m/s at x = 9 m after 30 periods).
+// "free" potential level in either zone gives).
 
 #include <span>
 #include <string>
