@@ -45,7 +45,7 @@ nlohmann::json json_argument(const std::string& text, const std::string& flag) {
   try {
     j = nlohmann::json::parse(json_text);
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(where + ": not valid JSON at " + line_and_column(json_text, e.byte));
+    throw InputError(where + ": not valid JSON near " + line_and_column(json_text, e.byte));
   } catch (const nlohmann::json::exception&) {  // a number out of range (1e400)
     throw InputError(where + ": not valid JSON (a number out of range)");
   }

@@ -11,7 +11,7 @@ namespace wavebroker::server {
 
 /// A JSON object from `text`: the JSON itself when it starts with '{' (after blanks), else the
 /// contents of the file it names ("@FILE" or a plain path). Throws InputError naming `flag`, with
-/// the line and column of a syntax error and at most a short excerpt of what was given.
+/// the line and column where a syntax error shows and at most a short excerpt of what was given.
 nlohmann::json json_argument(const std::string& text, const std::string& flag);
 
 /// Throws InputError ("--source: ...") unless some still-water depth of 0.1, 1, 10 or 100 m

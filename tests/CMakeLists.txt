@@ -31,7 +31,8 @@ wb_test(test_sph_case sph_case/test_geometry.cpp sph_case/test_case_file.cpp
 target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp
         server/test_active_absorption.cpp server/test_accuracy_monitor.cpp server/test_session_absorption.cpp
-        server/test_wave_arrival.cpp server/test_two_way_coupling.cpp server/test_scene_plan.cpp)
+        server/test_wave_arrival.cpp server/test_two_way_coupling.cpp server/test_scene_plan.cpp
+        server/test_cli_input.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 target_compile_definitions(test_e2e PRIVATE
   WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"

@@ -165,7 +165,7 @@ TEST_F(TwoProcesses, CommandLineRoughEdgesAreMended) {
   }
   std::ofstream(spec) << "{\"kind\": \"airy\",\n \"H\": 0.1,, \"T\": 1.2}\n";
   EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", spec, "--depth", "0.4"}, out, true), 1);
-  EXPECT_NE(slurp(out).find("spec.json\": not valid JSON at line 2, column 11"), std::string::npos) << slurp(out);
+  EXPECT_NE(slurp(out).find("spec.json\": not valid JSON near line 2, column 11"), std::string::npos) << slurp(out);
   EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", "no_such.json", "--depth", "0.4"}, out, true), 1);
   EXPECT_NE(slurp(out).find("\"no_such.json\" is neither JSON"), std::string::npos) << slurp(out);
   // Numbers in messages in their shortest form, never %f (200060004.000000).
