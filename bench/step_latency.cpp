@@ -18,6 +18,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <future>
 #include <thread>
@@ -175,7 +176,12 @@ double session_logic_us(int steps, server::Recorder* recorder, const nlohmann::j
     const auto v = protocol::next_frame(f);
     return logic.on_frame(v->header, v->payload);
   };
-  feed(protocol::frame(protocol::Hello{1, "bench", bench_scene(), source}));
+  const server::Outcome hello =
+      feed(protocol::frame(protocol::Hello{protocol::kProtocolVersion, "bench", bench_scene(), source}));
+  if (hello.frames.empty() || protocol::next_frame(hello.frames[0])->header.type != protocol::MessageType::welcome) {
+    std::fprintf(stderr, "bench: the session refused the hello; nothing measured\n");
+    std::exit(1);
+  }
   const auto t0 = Clock::now();
   double t = 0.0;
   for (int k = 0; k < steps; ++k) {
