@@ -27,6 +27,7 @@ install(FILES coupling_client.hpp wavebroker.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wavebroker/client)
 install(FILES ${WAVEBROKER_ROOT}/protocol/codec.hpp ${WAVEBROKER_ROOT}/protocol/frame.hpp
   ${WAVEBROKER_ROOT}/protocol/messages.hpp ${WAVEBROKER_ROOT}/protocol/protocol_error.hpp
+  ${WAVEBROKER_ROOT}/protocol/rules.hpp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/wavebroker/protocol)
 set(WAVEBROKER_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/wavebroker)
 install(EXPORT wavebrokerTargets NAMESPACE wavebroker:: DESTINATION ${WAVEBROKER_CMAKE_DIR})

@@ -47,7 +47,7 @@ protocol::Scene to_scene(const wb_scene& s) {
   out.outlet = {s.outlet.x, copy_of(s.outlet.z, s.outlet.n_z)};
   out.gauge_x = {s.wg_in_x, s.wg_out_x};
   for (std::size_t k = 0; k < s.n_gauges; ++k) out.gauge_x.push_back(s.gauges_x[k]);
-  if (s.absorption) out.absorption = protocol::AbsorptionSettings{};
+  out.absorption = s.absorption != 0;
   if (s.n_two_way > 0) {
     out.two_way_x = copy_of(s.two_way_x, s.n_two_way);
     protocol::TwoWaySettings w;

@@ -20,6 +20,9 @@
 
 namespace wavebroker::server {
 
+/// The broker's name and version, as welcome.broker and status say it.
+inline constexpr const char* kBrokerName = "wavebroker 0.2.0";
+
 struct BrokerOptions {
   std::string bind = "127.0.0.1";
   std::uint16_t port = 50007;         ///< 0: let the system choose (see port())
@@ -30,8 +33,6 @@ struct BrokerOptions {
   double default_fade_time = 2.0;     ///< [s]
   std::size_t max_sessions = 64;      ///< further connections get error "busy" and are closed
   bool handle_signals = true;         ///< SIGINT/SIGTERM shut the broker down
-  /// Active absorption for sessions whose hello names none (--absorption); empty: none.
-  std::optional<protocol::AbsorptionSettings> default_absorption;
   double check_window = 0.0;          ///< [s] accuracy-check window; 0: the source's period
   double check_h_over_dp = 2.0;       ///< checks compare errors with h = this x dp
 };

@@ -1,21 +1,22 @@
 #pragma once
 // HDF5 record of everything a session exchanges, one group per session:
 //
-//   /session_000001            attributes: client_name, hello (JSON), source (JSON), started
-//     inlet_z, outlet_z, gauge_x, two_way_x         fixed 1-D [m]
+//   /session_000001            attributes: client_name, scene (JSON), source (JSON), started
+//     inlet_z, outlet_z, gauge_x, two_way_x         fixed 1-D [m]; gauge_x has the attribute
+//                                                   names (WG_in, WG_out, G1, ...)
 //     step [u64], t, dt, t_end [s], flags [u32], wall_time [s since session start]   N rows
 //     eta_gauge, eta_two_way, eta_target [m], u_in, u_out [m/s], eta_in [m]          N x n rows
 //     events                                        variable-length strings ("t=1.2 swap ...")
 //     du_in, du_out [m/s]                           N rows, only with active absorption: the
 //                                                   correction added to every u_in / u_out level
-//                                                   (with the "linear" gain its depth mean)
 //     checks/   attributes: window [s], h [m]       one row per accuracy-check window (gauges only)
 //       t_begin, t_end [s], reflection_in [-]                                         M rows
 //       samples, non_finite [u64], rms_error, max_error, mean_error, rms_target,
 //       H_measured, H_target [m], k_d [-]                                             M x n_gauge
 //
-// Rows are buffered in memory and written in batches by flush(), which ends with H5Fflush; between
-// flushes no HDF5 call touches the file, so a broker killed at any moment leaves a readable file
+// Every dataset has a "units" attribute (docs/recording.md). Rows are buffered in memory and
+// written in batches by flush(), which ends with H5Fflush; between flushes no HDF5 call touches
+// the file, so a broker killed at any moment leaves a readable file
 // holding everything up to the last flush (the broker flushes every --flush-interval seconds, at
 // session end and at shutdown). Not thread-safe: the broker runs it on its single I/O thread.
 
@@ -45,7 +46,8 @@ class RecordError : public std::runtime_error {
 template <class T>
 class RecordColumn {
  public:
-  RecordColumn(H5::Group& group, const std::string& name, std::size_t width);
+  /// `units`: the dataset's "units" attribute (SI; "1" for counts and ratios).
+  RecordColumn(H5::Group& group, const std::string& name, std::size_t width, const char* units);
   void push(const std::vector<T>& row);  ///< row.size() must equal width
   void push(T value) { pending_.push_back(value); }
   void write();                          ///< appends the pending rows to the dataset
@@ -65,8 +67,8 @@ class SessionRecord {
                 const nlohmann::json& source);
   ~SessionRecord();
 
-  /// Adds the du_in/du_out columns (and an "absorption" attribute holding `settings`).
-  void open_absorption(const nlohmann::json& settings);
+  /// Adds the du_in/du_out columns and the attribute absorption_gain = G [1/s].
+  void open_absorption(double gain);
   /// Adds the checks group; window [s] and h [m] become its attributes.
   void open_checks(double window, double h);
 

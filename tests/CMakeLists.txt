@@ -9,12 +9,16 @@ function(wb_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 
-wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp)
-wb_test(test_wave_sources wave_sources/test_dispersion.cpp wave_sources/test_linear_wave.cpp
+wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp protocol/test_rules.cpp)
+# wave_theory links nothing of the broker: its tests link only it, which keeps it that way.
+add_executable(test_wave_theory wave_theory/test_dispersion.cpp wave_theory/test_piston_wavemaker.cpp
+  wave_theory/test_zero_crossing.cpp)
+target_link_libraries(test_wave_theory PRIVATE wb_wave_theory GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_wave_theory DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+wb_test(test_wave_sources wave_sources/test_linear_wave.cpp
   wave_sources/test_stokes.cpp wave_sources/test_stream_function.cpp
   wave_sources/test_irregular_wave.cpp wave_sources/test_replay.cpp
-  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp
-  wave_sources/test_piston_wavemaker.cpp)
+  wave_sources/test_fnpf_numerics.cpp wave_sources/test_fnpf_model.cpp)
 # Measured flume data is read where it lives (../shared/data), never copied into the project.
 target_compile_definitions(test_wave_sources PRIVATE
   WAVEBROKER_SHARED_DATA="${WAVEBROKER_ROOT}/../shared/data" WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
@@ -27,7 +31,8 @@ wb_test(test_sph_case sph_case/test_geometry.cpp sph_case/test_case_file.cpp
 target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp
         server/test_active_absorption.cpp server/test_accuracy_monitor.cpp server/test_session_absorption.cpp
-        server/test_wave_arrival.cpp server/test_two_way_coupling.cpp server/test_scene_plan.cpp)
+        server/test_wave_arrival.cpp server/test_two_way_coupling.cpp server/test_scene_plan.cpp
+        server/test_cli_input.cpp)
 wb_test(test_client client/test_c_api.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 target_compile_definitions(test_e2e PRIVATE
@@ -41,3 +46,9 @@ add_dependencies(test_e2e wavebroker sph_client)
 add_test(NAME InstalledClient.CAndCppProgramsLinkOnlyTheInstalledPackage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_installed_client.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(InstalledClient.CAndCppProgramsLinkOnlyTheInstalledPackage PROPERTIES TIMEOUT 300)
+# Every rule of protocol/PROTOCOL.md has a test (tests/protocol/rules_to_tests.md).
+add_test(NAME ProtocolRules.EveryRuleHasATest
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/protocol/check_rule_table.py ${WAVEBROKER_ROOT})
+# The Python client checks its own encoders against PROTOCOL.md's worked examples.
+add_test(NAME PythonClient.WorkedExamplesOfTheText
+         COMMAND ${Python3_EXECUTABLE} ${WAVEBROKER_ROOT}/examples/python_client.py --self-test)

@@ -9,7 +9,7 @@
 // (Dean & Dalrymple 1991, ch. 3). Above z = 0 the formulas are used as they are up to the
 // surface (no stretching): at linear order the difference is O(a^2).
 
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::waves {
@@ -36,6 +36,7 @@ class LinearWave final : public WaveSource {
   bool ramping(double t) const override { return ramp_.active(t); }
   nlohmann::json describe() const override;
   double depth() const override { return p_.depth; }
+  std::optional<double> period() const override { return p_.T; }
 
   double wavenumber() const { return k_; }
   double wavelength() const;

@@ -10,9 +10,10 @@
 
 #include <unsupported/Eigen/FFT>
 
+#include "common/format.hpp"
 #include "wave_sources/spec_keys.hpp"
-#include "wave_sources/dispersion.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/dispersion.hpp"
+#include "wave_theory/ramp.hpp"
 
 namespace wavebroker::waves {
 namespace {
@@ -105,11 +106,11 @@ void ReplayWave::build_components(const std::vector<double>& demeaned) {
   taper_ =
       p_.taper.value_or(std::min(f_peak_ > 0.0 ? 1.0 / f_peak_ : 0.05 * duration, 0.05 * duration));
   if (!(f_max_ > f_min_)) {
-    throw std::invalid_argument("the band [f_min, f_max] = [" + std::to_string(f_min_) + ", " +
-                                std::to_string(f_max_) + "] Hz is empty");
+    throw std::invalid_argument("the band [f_min, f_max] = [" + number_text(f_min_) + ", " +
+                                number_text(f_max_) + "] Hz is empty");
   }
   if (taper_ < 0.0 || 2.0 * taper_ > duration) {
-    throw std::invalid_argument("the taper " + std::to_string(taper_) +
+    throw std::invalid_argument("the taper " + number_text(taper_) +
                                 " s is negative or longer than half the record");
   }
 
@@ -309,6 +310,110 @@ void refuse_in_paddle_mode(const JsonFields& f, std::initializer_list<std::strin
   }
 }
 
+// The record the spec names (text or HDF5), with its columns, scale and offset.
+TimeSeries read_record(const JsonFields& f, ReplayParams& p, const char* value_key) {
+  std::string format = f.string_or("format", "auto");
+  if (format != "auto" && format != "text" && format != "hdf5") {
+    f.fail("format", excerpt(format) + " is not \"auto\", \"text\" or \"hdf5\"");
+  }
+  if (format == "auto") format = looks_like_hdf5(p.file) ? "hdf5" : "text";
+  SeriesColumns columns;
+  if (f.has("time_column")) columns.time = column_ref(f, "time_column");
+  if (f.has(value_key)) {
+    columns.value = column_ref(f, value_key);
+  } else if (format == "text") {
+    f.fail("column", "missing: name the surface-elevation column (or give paddle_column)");
+  } else {
+    columns.value = std::size_t{0};  // a 1-D HDF5 dataset is its own column 0
+  }
+  p.column = to_string(columns.value);
+  columns.scale = f.number_or("scale", 1.0);
+  if (columns.scale == 0.0) f.fail("scale", "must not be zero");
+  columns.time_offset = f.number_or("time_offset", 0.0);
+  if (format == "hdf5" && !f.has("dataset")) {
+    f.fail("dataset", "missing: name the HDF5 dataset holding the signal (or the table)");
+  }
+  TimeSeries series;
+  try {
+    if (format == "hdf5") {
+      series = read_hdf5_series(p.file, {f.string("dataset"), f.string_or("time_dataset", "")}, columns);
+    } else {
+      for (const char* key : {"dataset", "time_dataset"}) {
+        if (f.has(key)) f.fail(key, "is for HDF5 files only; " + excerpt(p.file, 256) + " is read as text");
+      }
+      series = read_text_series(p.file, columns);
+    }
+  } catch (const InputError& e) {
+    f.fail("file", e.what());
+  }
+  if (series.t.size() < 4) {
+    f.fail("file", series.origin + " has only " + std::to_string(series.t.size()) +
+                       " usable samples; at least 4 are needed");
+  }
+  return series;
+}
+
+// eta mode's keys: the gauge's place, the direction, the band [f_min, f_max] and the taper.
+void read_transfer(const JsonFields& f, ReplayParams& p, const TimeSeries& series) {
+  const double duration = series.duration();
+  const double dt = series.median_step();
+  p.x_gauge = f.number("x_gauge");
+  p.direction = direction_key(f);
+  const double nyquist = 0.5 / dt;
+  if (f.has("f_min")) {
+    p.f_min = f.number("f_min");
+    if (*p.f_min < 0.0) f.fail("f_min", "must not be negative");
+  }
+  if (f.has("f_max")) {
+    p.f_max = f.number("f_max");
+    if (!(*p.f_max > p.f_min.value_or(0.0))) f.fail("f_max", "must exceed f_min");
+    if (*p.f_max > nyquist * (1.0 + 1e-9)) {
+      f.fail("f_max", "is " + number_text(*p.f_max) + " Hz, above the Nyquist frequency " +
+                          number_text(nyquist) + " Hz of the " + number_text(dt) + " s sampling");
+    }
+  }
+  if (p.f_min && *p.f_min >= nyquist) {
+    f.fail("f_min", "is at or above the Nyquist frequency " + number_text(nyquist) + " Hz");
+  }
+  if (f.has("taper")) {
+    p.taper = f.number("taper");
+    if (*p.taper < 0.0 || 2.0 * *p.taper > duration) {
+      f.fail("taper", "must be between 0 and half the record (" + number_text(duration) + " s)");
+    }
+  }
+}
+
+WaveSourcePtr make_eta_replay(const JsonFields& f, const ReplayParams& p, const TimeSeries& series,
+                              const char* value_key) {
+  // A trough below the bed leaves no water column (and breaks the stretching d + eta > 0).
+  const double mean =
+      std::accumulate(series.v.begin(), series.v.end(), 0.0) / static_cast<double>(series.v.size());
+  const double lowest = *std::min_element(series.v.begin(), series.v.end()) - mean;
+  if (!(lowest > -p.depth)) {
+    f.fail(value_key, "the record reaches eta = " + number_text(lowest) +
+                          " m about its mean, at or below the bed (-" + number_text(p.depth) +
+                          " m): check scale (units)");
+  }
+  std::unique_ptr<ReplayWave> wave;
+  try {
+    wave = std::make_unique<ReplayWave>(series, p);
+  } catch (const std::invalid_argument& e) {
+    f.fail(p.f_max ? "f_max" : "f_min", e.what());
+  }
+  // Each component costs two exponentials per level per step: bound the per-step work.
+  constexpr std::size_t kMaxComponents = 4096;
+  if (wave->component_count() > kMaxComponents) {
+    f.fail("f_max", "the band keeps " + std::to_string(wave->component_count()) +
+                        " components of the record, at most " + std::to_string(kMaxComponents) +
+                        " are served: narrow [f_min, f_max] or replay a shorter record");
+  }
+  if (wave->component_count() == 0) {
+    f.fail("f_max", "the band [" + number_text(wave->f_min()) + ", " +
+                        number_text(wave->f_max()) + "] Hz holds no component of the record");
+  }
+  return wave;
+}
+
 }  // namespace
 
 WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
@@ -328,107 +433,13 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
   }
   p.input = paddle ? ReplayInput::paddle : ReplayInput::eta;
   const char* value_key = paddle ? "paddle_column" : "column";
-
-  std::string format = f.string_or("format", "auto");
-  if (format != "auto" && format != "text" && format != "hdf5") {
-    f.fail("format", "\"" + format + "\" is not \"auto\", \"text\" or \"hdf5\"");
-  }
-  if (format == "auto") format = looks_like_hdf5(p.file) ? "hdf5" : "text";
-
-  SeriesColumns columns;
-  if (f.has("time_column")) columns.time = column_ref(f, "time_column");
-  if (f.has(value_key)) {
-    columns.value = column_ref(f, value_key);
-  } else if (format == "text") {
-    f.fail("column", "missing: name the surface-elevation column (or give paddle_column)");
-  } else {
-    columns.value = std::size_t{0};  // a 1-D HDF5 dataset is its own column 0
-  }
-  p.column = to_string(columns.value);
-  columns.scale = f.number_or("scale", 1.0);
-  if (columns.scale == 0.0) f.fail("scale", "must not be zero");
-  columns.time_offset = f.number_or("time_offset", 0.0);
-
-  if (format == "hdf5" && !f.has("dataset")) {
-    f.fail("dataset", "missing: name the HDF5 dataset holding the signal (or the table)");
-  }
-  TimeSeries series;
-  try {
-    if (format == "hdf5") {
-      series =
-          read_hdf5_series(p.file, {f.string("dataset"), f.string_or("time_dataset", "")}, columns);
-    } else {
-      for (const char* key : {"dataset", "time_dataset"}) {
-        if (f.has(key)) f.fail(key, "is for HDF5 files only; " + p.file + " is read as text");
-      }
-      series = read_text_series(p.file, columns);
-    }
-  } catch (const InputError& e) {
-    f.fail("file", e.what());
-  }
-  if (series.t.size() < 4) {
-    f.fail("file", series.origin + " has only " + std::to_string(series.t.size()) +
-                       " usable samples; at least 4 are needed");
-  }
-  const double duration = series.duration();
-  const double dt = series.median_step();
-
+  const TimeSeries series = read_record(f, p, value_key);
   if (paddle) {
     refuse_in_paddle_mode(f, {"x_gauge", "f_min", "f_max", "direction", "taper"});
     return std::make_unique<ReplayWave>(series, p);
   }
-  p.x_gauge = f.number("x_gauge");
-  p.direction = direction_key(f);
-  const double nyquist = 0.5 / dt;
-  if (f.has("f_min")) {
-    p.f_min = f.number("f_min");
-    if (*p.f_min < 0.0) f.fail("f_min", "must not be negative");
-  }
-  if (f.has("f_max")) {
-    p.f_max = f.number("f_max");
-    if (!(*p.f_max > p.f_min.value_or(0.0))) f.fail("f_max", "must exceed f_min");
-    if (*p.f_max > nyquist * (1.0 + 1e-9)) {
-      f.fail("f_max", "is " + std::to_string(*p.f_max) + " Hz, above the Nyquist frequency " +
-                          std::to_string(nyquist) + " Hz of the " + std::to_string(dt) +
-                          " s sampling");
-    }
-  }
-  if (p.f_min && *p.f_min >= nyquist) {
-    f.fail("f_min", "is at or above the Nyquist frequency " + std::to_string(nyquist) + " Hz");
-  }
-  if (f.has("taper")) {
-    p.taper = f.number("taper");
-    if (*p.taper < 0.0 || 2.0 * *p.taper > duration) {
-      f.fail("taper", "must be between 0 and half the record (" + std::to_string(duration) + " s)");
-    }
-  }
-  // A trough below the bed leaves no water column (and breaks the stretching d + eta > 0).
-  const double mean =
-      std::accumulate(series.v.begin(), series.v.end(), 0.0) / static_cast<double>(series.v.size());
-  const double lowest = *std::min_element(series.v.begin(), series.v.end()) - mean;
-  if (!(lowest > -depth)) {
-    f.fail(value_key, "the record reaches eta = " + std::to_string(lowest) +
-                          " m about its mean, at or below the bed (-" + std::to_string(depth) +
-                          " m): check scale (units)");
-  }
-  std::unique_ptr<ReplayWave> wave;
-  try {
-    wave = std::make_unique<ReplayWave>(series, p);
-  } catch (const std::invalid_argument& e) {
-    f.fail(p.f_max ? "f_max" : "f_min", e.what());
-  }
-  // Each component costs two exponentials per level per step: bound the per-step work.
-  constexpr std::size_t kMaxComponents = 4096;
-  if (wave->component_count() > kMaxComponents) {
-    f.fail("f_max", "the band keeps " + std::to_string(wave->component_count()) +
-                        " components of the record, at most " + std::to_string(kMaxComponents) +
-                        " are served: narrow [f_min, f_max] or replay a shorter record");
-  }
-  if (wave->component_count() == 0) {
-    f.fail("f_max", "the band [" + std::to_string(wave->f_min()) + ", " +
-                        std::to_string(wave->f_max()) + "] Hz holds no component of the record");
-  }
-  return wave;
+  read_transfer(f, p, series);
+  return make_eta_replay(f, p, series, value_key);
 }
 
 }  // namespace wavebroker::waves

@@ -21,7 +21,7 @@
 // nothing jumps at t = 0.
 
 #include "wave_sources/mean_current.hpp"
-#include "wave_sources/ramp.hpp"
+#include "wave_theory/ramp.hpp"
 #include "wave_sources/stokes_coefficients.hpp"
 #include "wave_sources/wave_source.hpp"
 
@@ -53,6 +53,7 @@ class StokesWave final : public WaveSource {
   bool ramping(double t) const override { return ramp_.active(t); }
   nlohmann::json describe() const override;
   double depth() const override { return p_.depth; }
+  std::optional<double> period() const override { return p_.T; }
 
   double wavenumber() const { return k_; }
   double wavelength() const;

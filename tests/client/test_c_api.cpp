@@ -71,7 +71,6 @@ TEST(CApi, ASessionGivesWhatTheCppClientGets) {
   scene.inlet = {-0.08, f.z};
   scene.outlet = {4.08, f.z};
   scene.gauge_x = {0.16, 3.84, 1.0, 2.0};  // WG_in, WG_out, then the others
-  scene.absorption = protocol::AbsorptionSettings{};
   cpp.connect(scene, nlohmann::json::parse(source));
 
   wb_values v;
