@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <boost/asio.hpp>
 
+#include "common/cli_checks.hpp"
 #include "common/format.hpp"
 #include "common/input_error.hpp"
 #include "common/log.hpp"
@@ -127,7 +128,7 @@ void add_serve_options(CLI::App& app, ServeArgs& a) {
   app.add_option("--bind", opt.bind, "address to bind; 127.0.0.1 keeps it local")->capture_default_str();
   app.add_option("--record", opt.record_path, "HDF5 file for everything exchanged (truncated at start)");
   app.add_option("--flush-interval", opt.flush_interval, "seconds between record flushes to disk")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(wavebroker::cli::positive())->capture_default_str();
   app.add_option("--source", a.source_text,
                  "default wave-source spec, JSON text or a file (FILE.json or @FILE.json), used when a "
                  "client's hello names none; checked at start (default: {\"kind\":\"stokes5\",\"H\":0.1,"
@@ -135,22 +136,22 @@ void add_serve_options(CLI::App& app, ServeArgs& a) {
   app.add_option("--fade-time", opt.default_fade_time,
                  "cross-fade seconds of a swap_source that gives none, when neither source has a "
                  "period (default: one period of the new source)")
-      ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
+      ->check(wavebroker::cli::in_range(0.0, 3600.0))->capture_default_str();
   app.add_option("--hello-timeout", opt.limits.hello_timeout,
                  "seconds a new connection has to say hello, counted from connecting")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(wavebroker::cli::positive())->capture_default_str();
   app.add_option("--idle-timeout", opt.limits.idle_timeout, "seconds a session may stay silent between frames")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(wavebroker::cli::positive())->capture_default_str();
   app.add_option("--max-payload", opt.limits.max_payload, "largest frame payload accepted, bytes")
       ->check(CLI::Range(1024u, 64u << 20))->capture_default_str();
   app.add_option("--max-sessions", opt.max_sessions, "sessions served at once; more get error busy")
       ->check(CLI::Range(1, 100000))->capture_default_str();
   app.add_option("--check-window", opt.check_window,
                  "seconds per live accuracy check (0: one period of the source)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(wavebroker::cli::non_negative())->capture_default_str();
   app.add_option("--check-h-over-dp", opt.check_h_over_dp,
                  "the record keeps the checks' errors against h = this x the client's dp")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(wavebroker::cli::positive())->capture_default_str();
   app.add_option("--port-file", a.port_file, "write the port actually bound to this file (for --port 0)");
   app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();

@@ -28,6 +28,9 @@ add_library(wb_sph_client STATIC
   case/geometry.cpp
   case/case_keys.cpp
   case/case_physics.cpp
+  case/case_scene.cpp
+  case/case_bodies.cpp
+  case/case_coupling.cpp
   case/case_file.cpp
   case/vtk_writer.cpp
   case/table_output.cpp

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "common/input_error.hpp"
-#include "common/number_text.hpp"
+#include "common/format.hpp"
 #include "sph_client/case/case_keys.hpp"
 #include "sph_client/sph/tait_eos.hpp"
 

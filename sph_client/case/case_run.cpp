@@ -40,14 +40,17 @@ class Schedule {
   double next_ = 0.0;
 };
 
-std::vector<std::string> gauge_columns(const CaseSpec& spec) {
-  std::vector<std::string> cols{"t"};
+std::vector<Column> gauge_columns(const CaseSpec& spec) {
+  std::vector<Column> cols{{"t", "s"}};
   for (const auto& g : spec.gauges) {
-    if (g.kind == GaugeSpec::Kind::velocity) {
-      cols.push_back(g.name + "_u");
-      cols.push_back(g.name + "_w");
-    } else {
-      cols.push_back(g.name);
+    switch (g.kind) {
+      case GaugeSpec::Kind::velocity:
+        cols.push_back({g.name + "_u", "m/s"});
+        cols.push_back({g.name + "_w", "m/s"});
+        break;
+      case GaugeSpec::Kind::pressure: cols.push_back({g.name, "Pa"}); break;
+      case GaugeSpec::Kind::elevation:
+      case GaugeSpec::Kind::front: cols.push_back({g.name, "m"}); break;
     }
   }
   return cols;
@@ -82,9 +85,12 @@ std::vector<double> gauge_row(const CaseSpec& spec, const Solver<2>& solver) {
   return row;
 }
 
-const std::vector<std::string> kDiagnosticColumns = {
-    "t", "step", "dt", "kinetic", "potential", "elastic", "wall_elastic", "total", "fluid_mass",
-    "fluid_volume", "fluid", "left_domain", "bad_density", "excluded", "excluded_mass"};
+// Energies per metre of span (2-D), sph/gauges.hpp.
+const std::vector<Column> kDiagnosticColumns = {
+    {"t", "s"},           {"step", "-"},          {"dt", "s"},          {"kinetic", "J/m"},
+    {"potential", "J/m"}, {"elastic", "J/m"},     {"wall_elastic", "J/m"}, {"total", "J/m"},
+    {"fluid_mass", "kg/m"}, {"fluid_volume", "m^2"}, {"fluid", "-"},   {"left_domain", "-"},
+    {"bad_density", "-"}, {"excluded", "-"},      {"excluded_mass", "kg/m"}};
 
 std::vector<double> diagnostic_row(const CaseSpec& spec, const Solver<2>& solver, EnergyBudget& e) {
   e = energy_budget<2>(solver.particles(), spec.solver.interaction.eos, spec.solver.interaction.gravity);
@@ -212,7 +218,7 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
     const std::string file = b == 0 ? "body" : "body_" + solver.bodies().spec(b).name;
     body_tables.emplace_back(out_dir + "/" + file + ".csv", body_columns());
   }
-  std::vector<std::string> gauge_cols = gauge_columns(spec);
+  std::vector<Column> gauge_cols = gauge_columns(spec);
   if (coupling) {
     for (const auto& c : coupling->columns()) gauge_cols.push_back(c);
   }

@@ -201,11 +201,11 @@ void CoupledBoundaries::bye(const std::string& reason) {
   if (client_) client_->bye(reason);
 }
 
-std::vector<std::string> CoupledBoundaries::columns() const {
-  std::vector<std::string> c{"t_wg"};
+std::vector<Column> CoupledBoundaries::columns() const {
+  std::vector<Column> c{{"t_wg", "s"}};
   for (const auto& n : names_) {
-    c.push_back(std::string("eta_").append(n));
-    c.push_back(std::string("target_").append(n));
+    c.push_back({"eta_" + n, "m"});
+    c.push_back({"target_" + n, "m"});
   }
   return c;
 }

@@ -30,6 +30,7 @@
 
 #include "protocol/messages.hpp"
 #include "client/coupling_client.hpp"
+#include "sph_client/case/table_output.hpp"
 #include "sph_client/sph/gauges.hpp"
 #include "sph_client/sph/open_boundary.hpp"
 #include "sph_client/sph/solver.hpp"
@@ -78,7 +79,7 @@ class CoupledBoundaries {
   /// gauges.csv columns this adds: t_wg (the SPH time the last request's gauges were measured
   /// at), then eta_<gauge> and target_<gauge> for WG_in, WG_out and the extra gauges G1, G2, ...
   /// (the measured value sent with the last request, and the source's own eta then).
-  std::vector<std::string> columns() const;
+  std::vector<Column> columns() const;
   std::vector<double> values() const;
 
   const OpenBoundaries<2>& zones() const { return ob_; }

@@ -91,8 +91,10 @@ RigidBodies<2> make_bodies(const std::vector<BodyCase>& bodies, const std::vecto
   return out;
 }
 
-std::vector<std::string> body_columns() {
-  return {"t", "x", "z", "theta_deg", "u", "w", "omega_deg_s", "fx", "fz", "my"};
+std::vector<Column> body_columns() {
+  return {{"t", "s"},     {"x", "m"},     {"z", "m"},         {"theta_deg", "deg"},
+          {"u", "m/s"},   {"w", "m/s"},   {"omega_deg_s", "deg/s"}, {"fx", "N/m"},
+          {"fz", "N/m"},  {"my", "N m/m"}};
 }
 
 std::vector<double> body_row(const RigidBodies<2>& bodies, std::size_t b, double t) {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "sph_client/case/geometry.hpp"
+#include "sph_client/case/table_output.hpp"
 #include "sph_client/sph/rigid_body.hpp"
 #include "wave_theory/piston_wavemaker.hpp"
 
@@ -64,7 +65,7 @@ RigidBodies<2> make_bodies(const std::vector<BodyCase>& bodies, const std::vecto
 /// the opposite sign and +0.93 with this one, while heave and surge correlate at 0.95 and 0.96),
 /// so body.csv compares with the data as it is. Inside RigidBodies<2> theta is the opposite,
 /// anticlockwise from +x towards +z; the case file's "omega" is about +y like this output.
-std::vector<std::string> body_columns();
+std::vector<Column> body_columns();
 std::vector<double> body_row(const RigidBodies<2>& bodies, std::size_t b, double t);
 
 }  // namespace wavebroker::sph

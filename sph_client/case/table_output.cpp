@@ -7,12 +7,14 @@
 
 namespace wavebroker::sph {
 
-TableOutput::TableOutput(std::string csv_path, std::vector<std::string> columns)
+TableOutput::TableOutput(std::string csv_path, std::vector<Column> columns)
     : path_(std::move(csv_path)), columns_(std::move(columns)), csv_(path_) {
   if (!csv_) throw std::runtime_error(path_ + ": cannot create the file");
   if (columns_.empty()) throw std::logic_error("TableOutput: no columns");
   csv_.precision(10);
-  for (std::size_t k = 0; k < columns_.size(); ++k) csv_ << (k ? "," : "") << columns_[k];
+  for (std::size_t k = 0; k < columns_.size(); ++k) {
+    csv_ << (k ? "," : "") << columns_[k].name << " [" << columns_[k].unit << "]";
+  }
   csv_ << '\n' << std::flush;
 }
 
@@ -37,10 +39,14 @@ void TableOutput::write_hdf5(const std::string& h5_path, const std::string& name
     const hsize_t dims[2] = {rows(), columns_.size()};
     H5::DataSet ds = file.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims));
     if (!data_.empty()) ds.write(data_.data(), H5::PredType::NATIVE_DOUBLE);
-    std::string names;
-    for (std::size_t k = 0; k < columns_.size(); ++k) names += (k ? "," : "") + columns_[k];
+    std::string names, units;
+    for (std::size_t k = 0; k < columns_.size(); ++k) {
+      names += (k ? "," : "") + columns_[k].name;
+      units += (k ? "," : "") + columns_[k].unit;
+    }
     H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
     ds.createAttribute("columns", type, H5::DataSpace(H5S_SCALAR)).write(type, names);
+    ds.createAttribute("units", type, H5::DataSpace(H5S_SCALAR)).write(type, units);
   } catch (const H5::Exception& e) {
     throw std::runtime_error(h5_path + ": HDF5 error writing " + name + ": " + e.getDetailMsg());
   }

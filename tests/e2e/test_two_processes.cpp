@@ -18,6 +18,8 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include "support/csv_table.hpp"
+
 #include "client/coupling_client.hpp"
 #include "support/frames.hpp"
 
@@ -249,24 +251,14 @@ TEST_F(TwoProcesses, SamplePrintsCsvWithNegativeLevelsInBothForms) {
 
 // RMS of eta - target at gauge `name` over t_wg in [t0, t1], from the client's gauges.csv.
 double rms_error(const std::string& csv, const std::string& name, double t0, double t1, int* n) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> h;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
-  const auto col = [&](const std::string& c) {
-    return static_cast<std::size_t>(std::find(h.begin(), h.end(), c) - h.begin());
-  };
-  const std::size_t t = col("t_wg"), e = col("eta_" + name), g = col("target_" + name);
-  EXPECT_LT(g, h.size()) << name;
+  const auto table = testing_support::read_csv_table(csv);
+  const std::size_t t = table.index("t_wg"), e = table.index("eta_" + name),
+                    g = table.index("target_" + name);
+  EXPECT_EQ(table.unit("eta_" + name), "m");
   double sum = 0.0;
   *n = 0;
-  while (std::getline(in, line)) {
-    std::vector<double> r;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    if (r.size() != h.size() || !(r[t] >= t0 && r[t] <= t1) || std::isnan(r[e])) continue;
+  for (const auto& r : table.rows) {
+    if (!(r[t] >= t0 && r[t] <= t1) || std::isnan(r[e])) continue;
     sum += (r[e] - r[g]) * (r[e] - r[g]);
     ++*n;
   }

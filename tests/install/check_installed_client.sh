@@ -10,7 +10,8 @@ work="$(mktemp -d)"
 broker=""
 cleanup() { [ -n "$broker" ] && kill "$broker" 2>/dev/null; rm -rf "$work"; }
 trap cleanup EXIT
-cmake --install "$build" --prefix "$work/prefix" --component Unspecified > "$work/install.log"
+cmake --install "$build" --prefix "$work/prefix" --component Unspecified > "$work/install.log" 2>&1 ||
+  { cat "$work/install.log"; exit 1; }
 for p in "$root/examples/c_client:c_client" "$root/tests/install/cpp_consumer:cpp_consumer"; do
   src="${p%%:*}" name="${p##*:}"
   cmake -S "$src" -B "$work/$name" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/$name.log" 2>&1 ||
@@ -19,7 +20,8 @@ for p in "$root/examples/c_client:c_client" "$root/tests/install/cpp_consumer:cp
 done
 "$build/server/wavebroker" --port 0 --port-file "$work/port" > "$work/broker.log" 2>&1 &
 broker=$!
-for _ in $(seq 100); do [ -s "$work/port" ] && break; sleep 0.05; done
+for _ in $(seq 400); do [ -s "$work/port" ] && break; sleep 0.05; done
+[ -s "$work/port" ] || { echo "the broker did not report its port within 20 s:"; cat "$work/broker.log"; exit 1; }
 port=$(cat "$work/port")
 "$work/c_client/c_client" --port "$port" --steps 50
 "$work/cpp_consumer/cpp_consumer" "$port"

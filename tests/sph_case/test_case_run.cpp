@@ -12,33 +12,12 @@
 
 #include "common/input_error.hpp"
 #include "sph_client/case/case_run.hpp"
+#include "support/csv_table.hpp"
 
 namespace wavebroker::sph {
 namespace {
 
-std::vector<std::vector<double>> read_csv(const std::string& path, std::vector<std::string>* header) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header->push_back(c);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> r;
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-std::size_t column(const std::vector<std::string>& h, const std::string& name) {
-  for (std::size_t k = 0; k < h.size(); ++k) {
-    if (h[k] == name) return k;
-  }
-  ADD_FAILURE() << "no column " << name;
-  return 0;
-}
+using testing_support::read_csv_table;
 
 // Tank 0.6 m wide; water 0.2 m deep on average with its surface tilted by +-0.05 m (a polygon):
 // it sloshes. dp = 0.025 m, h = 2 dp, Symplectic, alpha = 0.01, Fourtakas delta 0.1, c0 = 15, no
@@ -62,10 +41,13 @@ TEST(CaseRun, ClosedSloshingTankKeepsItsMassAndOnlyLosesEnergyOverTenSeconds) {
   EXPECT_TRUE(s.worst.ok()) << s.worst.left_domain << " out, " << s.worst.bad_density << " bad";
   EXPECT_EQ(s.mass_end, s.mass_start);  // no particle created or lost: bit-identical sum
 
-  std::vector<std::string> h;
-  const auto rows = read_csv(dir + "/diagnostics.csv", &h);
+  const auto table = read_csv_table(dir + "/diagnostics.csv");
+  const auto& rows = table.rows;
   ASSERT_GT(rows.size(), 150u);
-  const std::size_t E = column(h, "total"), K = column(h, "kinetic"), M = column(h, "fluid_mass");
+  const std::size_t E = table.index("total"), K = table.index("kinetic"),
+                    M = table.index("fluid_mass");
+  EXPECT_EQ(table.unit("total"), "J/m");
+  EXPECT_EQ(table.unit("fluid_mass"), "kg/m");
   // The sloshing energy: the potential energy of the tilt above the flat state,
   // rho g int eta^2/2 dx = 1000 9.81 (0.05^2 0.6 / 3) / 2 = 2.45 J/m (of 120 J/m in all).
   // Measured: E never rose above E0 in any row; 1.97 J/m lost over 10 s (80 % of the sloshing
@@ -113,9 +95,10 @@ TEST(CaseRun, CoarseDamBreakWritesEveryOutput) {
                         "particles_00000.vtu", "particles_00002.vtu"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
-  std::vector<std::string> h;
-  const auto rows = read_csv(dir + "/gauges.csv", &h);
-  EXPECT_EQ(h, (std::vector<std::string>{"t", "front", "p", "u_u", "u_w", "eta"}));
+  const auto table = read_csv_table(dir + "/gauges.csv");
+  const auto& rows = table.rows;
+  EXPECT_EQ(table.names, (std::vector<std::string>{"t", "front", "p", "u_u", "u_w", "eta"}));
+  EXPECT_EQ(table.units, (std::vector<std::string>{"s", "m", "Pa", "m/s", "m/s", "m"}));
   ASSERT_GE(rows.size(), 20u);
   // The front only advances, and by t = 0.2 s it has moved: T = t sqrt(2 g / a) = 1.28, where
   // Koshizuka & Oka measured Z = x/a = 1.6 (a = 0.48 m here; coarse, so only the direction is

@@ -22,6 +22,7 @@
 #include "common/input_error.hpp"
 #include "sph_client/case/case_file.hpp"
 #include "sph_client/case/case_run.hpp"
+#include "support/csv_table.hpp"
 
 namespace wavebroker::sph {
 namespace {
@@ -29,36 +30,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = 9.81, kRho0 = 1000.0, kDp = 0.02;
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::vector<double> col(const std::string& name) const {
-    for (std::size_t k = 0; k < header.size(); ++k) {
-      if (header[k] != name) continue;
-      std::vector<double> out;
-      for (const auto& r : rows) out.push_back(r[k]);
-      return out;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return {};
-  }
-};
-
-Table read_csv(const std::string& path) {
-  Table t;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) t.header.push_back(c);
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::vector<double> r;
-    for (std::string c; std::getline(ls, c, ',');) r.push_back(std::stod(c));
-    t.rows.push_back(r);
-  }
-  return t;
-}
+using Table = testing_support::CsvTable;
+const auto read_csv = testing_support::read_csv_table;
 
 double mean_after(const std::vector<double>& t, const std::vector<double>& v, double t0) {
   double s = 0.0;

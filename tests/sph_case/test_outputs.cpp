@@ -144,14 +144,14 @@ TEST(Outputs, VtkSnapshotIsConsistentAndTheCollectionListsIt) {
 TEST(Outputs, TableGoesToCsvLineByLineAndToHdf5) {
   const std::string dir = testing::TempDir() + "table_test";
   std::filesystem::create_directories(dir);
-  TableOutput t(dir + "/g.csv", {"t", "a"});
+  TableOutput t(dir + "/g.csv", {{"t", "s"}, {"a", "m"}});
   t.append({0.0, 1.5});
   t.append({0.5, std::nan("")});
   {
     std::ifstream in(dir + "/g.csv");  // readable before the table is closed: flushed rows
     std::stringstream s;
     s << in.rdbuf();
-    EXPECT_EQ(s.str(), "t,a\n0,1.5\n0.5,nan\n");
+    EXPECT_EQ(s.str(), "t [s],a [m]\n0,1.5\n0.5,nan\n");
   }
   t.write_hdf5(dir + "/r.h5", "gauges", true);
   H5::H5File f(dir + "/r.h5", H5F_ACC_RDONLY);
@@ -168,6 +168,9 @@ TEST(Outputs, TableGoesToCsvLineByLineAndToHdf5) {
   H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
   ds.openAttribute("columns").read(type, cols);
   EXPECT_EQ(cols, "t,a");
+  std::string units;
+  ds.openAttribute("units").read(type, units);
+  EXPECT_EQ(units, "s,m");
   std::filesystem::remove_all(dir);
 }
 
