@@ -148,6 +148,17 @@ TEST_F(TwoProcesses, BadCommandLinesAreRefused) {
   EXPECT_NE(wait_exit(spawn({WAVEBROKER_EXE, "--port", "0", "--bind", "nowhere", "--log-level", "off"})), 0);
   EXPECT_NE(wait_exit(spawn({WAVEBROKER_EXE, "--port", "0", "--record", "/no/such/dir/r.h5", "--log-level", "off"})), 0);
   EXPECT_NE(wait_exit(spawn({SPH_CLIENT_EXE, "--dt", "-1"})), 0);
+  // The number checks say what is wrong in plain words (CLI11's own check printed the whole
+  // double range with %f, 300 digits).
+  const std::string out = (dir / "cli.txt").string();
+  EXPECT_NE(run_to_file({SPH_CLIENT_EXE, "--dp", "-1"}, out, true), 0);
+  EXPECT_NE(slurp(out).find("--dp: expected a positive number, got -1"), std::string::npos) << slurp(out);
+  EXPECT_LT(slurp(out).size(), 200u) << slurp(out);
+  EXPECT_NE(run_to_file({SPH_CLIENT_EXE, "--threads", "-1"}, out, true), 0);
+  EXPECT_NE(slurp(out).find("--threads"), std::string::npos) << slurp(out);
+  EXPECT_NE(run_to_file({WAVEBROKER_EXE, "--fade-time", "-3"}, out, true), 0);
+  EXPECT_NE(slurp(out).find("--fade-time: expected a number in [0, 3600], got -3"), std::string::npos)
+      << slurp(out);
 }
 
 // The rough edges of the command line, each refused or mended with a message a user can act on.
@@ -290,7 +301,10 @@ TEST_F(TwoProcesses, CoupledSphFlumeFollowsTheTargetWave) {
                         log, true),
             0);
   // Once per period of the source (T = 1.2 s) the client logs its fluid balance; nothing lost.
+  // The run folder keeps the client's log too.
   const std::string text = slurp(log);
+  EXPECT_EQ(slurp((out / "client.log").string()), text.substr(text.size() - slurp((out / "client.log").string()).size()));
+  EXPECT_NE(slurp((out / "client.log").string()).find("done: t = 5.0000 s"), std::string::npos);
   std::size_t balances = 0;
   for (std::size_t at = text.find("balance at t = "); at != std::string::npos;
        at = text.find("balance at t = ", at + 1)) {

@@ -123,6 +123,26 @@ TEST(CaseFile, ExamplesCarryOnlyWhatIsParticularToTheirScene) {
   }
 }
 
+// Nonsense that would run silently is refused with the key's path: a fluid region too coarse for
+// its dp (the dam break at dp = 1 m: 1 x 2 particles), or fluid outside every tank.
+TEST(CaseFile, CoarseOrMisplacedFluidIsRefused) {
+  auto j = load_case_json(WAVEBROKER_ROOT_DIR "/examples/dambreak_2d/case.json");
+  j["dp"] = 1.0;
+  EXPECT_NE(error_of(j).find("case.geometry.fluid[0]: 1 x 2 particles at dp = 1 m: a fluid region "
+                             "must be at least 2 particles across"),
+            std::string::npos)
+      << error_of(j);
+  j = minimal();
+  j["geometry"]["fluid"][0]["upper"] = {2.5, 0.5};  // the tank ends at x = 2 m
+  EXPECT_NE(error_of(j).find("case.geometry.fluid[0]: the region [0, 2.5] x [0, 0.5] m is not "
+                             "inside any tank"),
+            std::string::npos)
+      << error_of(j);
+  // No tank (a bed of box walls): nothing encloses the fluid, nothing to check against.
+  j["geometry"]["walls"] = nlohmann::json::parse(R"([{"shape": "box", "lower": [0, -0.1], "upper": [3, 0]}])");
+  EXPECT_NO_THROW(read_case(j));
+}
+
 TEST(CaseFile, SmoothingLengthInEveryForm) {
   auto j = minimal();
   j["smoothing"] = {{"coefh", 1.0}};  // DualSPHysics 2-D: h = coefh sqrt(2) dp
