@@ -4,6 +4,7 @@
 # Usage: scripts/setup.sh [--deps-only] [build-dir]   (default build dir: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+case "${1:-}" in -h|--help) sed -n 2,4p "$0"; exit 0 ;; esac
 deps_only=0
 if [ "${1:-}" = "--deps-only" ]; then deps_only=1; shift; fi
 build_dir=${1:-build}

@@ -2,11 +2,19 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(GoogleTest)
 
+# Every test finishes within a third of its timeout on 2 cores with another busy process: 120 s
+# for the unit and short e2e tests (the longest takes about 7 s alone), 600 s for the physics runs
+# of several seconds, labelled "long" (scripts/test.sh runs them after the others).
 function(wb_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 T "LONG" "" "")
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE wb_server wb_sph_client GTest::gtest GTest::gmock GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+  if(T_LONG)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600 LABELS long)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+  endif()
 endfunction()
 
 wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp protocol/test_rules.cpp)
@@ -29,18 +37,22 @@ wb_test(test_sph sph/test_kernel_eos.cpp sph/test_cell_list.cpp sph/test_interac
 wb_test(test_sph_case sph_case/test_geometry.cpp sph_case/test_case_file.cpp
   sph_case/test_outputs.cpp sph_case/test_case_run.cpp sph_case/test_floating_bodies.cpp)
 target_compile_definitions(test_sph_case PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
+wb_test(test_sph_case_long LONG sph_case/test_floating_bodies_long.cpp)
 wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp server/test_broker.cpp
         server/test_active_absorption.cpp server/test_accuracy_monitor.cpp server/test_session_absorption.cpp
         server/test_wave_arrival.cpp server/test_two_way_coupling.cpp server/test_scene_plan.cpp
         server/test_cli_input.cpp)
 wb_test(test_client client/test_c_api.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
-target_compile_definitions(test_e2e PRIVATE
-  WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"
-  SPH_CLIENT_EXE="$<TARGET_FILE:sph_client>"
-  PYTHON3_EXE="${Python3_EXECUTABLE}"
-  PYTHON_CLIENT="${WAVEBROKER_ROOT}/examples/python_client.py")
-add_dependencies(test_e2e wavebroker sph_client)
+wb_test(test_e2e_long LONG e2e/test_coupled_flume.cpp)
+foreach(t test_e2e test_e2e_long)
+  target_compile_definitions(${t} PRIVATE
+    WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"
+    SPH_CLIENT_EXE="$<TARGET_FILE:sph_client>"
+    PYTHON3_EXE="${Python3_EXECUTABLE}"
+    PYTHON_CLIENT="${WAVEBROKER_ROOT}/examples/python_client.py")
+  add_dependencies(${t} wavebroker sph_client)
+endforeach()
 
 # The client library as a user gets it: installed, and linked by programs outside the tree.
 add_test(NAME InstalledClient.CAndCppProgramsLinkOnlyTheInstalledPackage
