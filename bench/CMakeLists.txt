@@ -6,10 +6,10 @@ add_executable(bench_codec codec_bench.cpp)
 target_link_libraries(bench_codec PRIVATE wb_protocol benchmark::benchmark)
 
 add_executable(bench_cell_list cell_list_bench.cpp)
-target_link_libraries(bench_cell_list PRIVATE wb_sph_client benchmark::benchmark)
+target_link_libraries(bench_cell_list PRIVATE wb_sph benchmark::benchmark)
 
 add_executable(bench_dambreak dambreak_bench.cpp)
-target_link_libraries(bench_dambreak PRIVATE wb_sph_client)
+target_link_libraries(bench_dambreak PRIVATE wb_sph)
 
 add_executable(bench_fnpf fnpf_bench.cpp)
 target_link_libraries(bench_fnpf PRIVATE wb_wave_sources)
