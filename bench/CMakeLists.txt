@@ -13,3 +13,6 @@ target_link_libraries(bench_dambreak PRIVATE wb_sph)
 
 add_executable(bench_fnpf fnpf_bench.cpp)
 target_link_libraries(bench_fnpf PRIVATE wb_wave_sources)
+
+add_executable(bench_pair_loop pair_loop_bench.cpp)
+target_link_libraries(bench_pair_loop PRIVATE wb_sph)
