@@ -66,7 +66,6 @@ template <int D>
 struct PairConstants {
   double r2max;  // (2h)^2 [m^2]
   typename WendlandKernel<D>::GradFactor F;  // nabla_a W_ab = F(r) r_ab
-  double F0, inv2h;
   double eta2;     // [m^2]
   double visc_ff;  // MonaghanViscosity::coefficient of fluid-fluid pairs [m^2/s]
   double visc_fb;  // the same with visco_bound_factor (fluid-boundary pairs)
@@ -87,19 +86,18 @@ double pair_pass(const TeamMember& member, ColourCounters<D>& next, const CellLi
                  InteractionWorkspace<D>& ws) {
   using Index = typename CellList<D>::Index;
   const Vec<D>* const x = cells.sorted_positions().data();
-  using R = float; using RV = Eigen::Matrix<float, D, 1>;
-  const RV* const v = ws.vel.data();
-  const R* const rho = ws.rho.data();
-  const R* const pr = ws.p_rho2.data();
-  const R* const m = ws.mass.data();
-  const R* const V = ws.volume.data();
+  const Vec<D>* const v = ws.vel.data();
+  const double* const rho = ws.rho.data();
+  const double* const pr = ws.p_rho2.data();
+  const double* const m = ws.mass.data();
+  const double* const V = ws.volume.data();
   const std::uint8_t* const fl = ws.role.data();
-  RV* const acc = ws.acc.data();
-  R* const drho = ws.drho.data();
-  R* const ddt = ws.ddt.data();
+  Vec<D>* const acc = ws.acc.data();
+  double* const drho = ws.drho.data();
+  double* const ddt = ws.ddt.data();
   std::uint8_t* const nearb = ws.near_boundary.data();
-  RV* const gradc = ws.grad_c.data();
-  R* const divr = ws.div_r.data();
+  Vec<D>* const gradc = ws.grad_c.data();
+  double* const divr = ws.div_r.data();
 
   double max_visc = 0.0;
   for (int colour = 0; colour < CellList<D>::kColours; ++colour) {
@@ -110,52 +108,53 @@ double pair_pass(const TeamMember& member, ColourCounters<D>& next, const CellLi
         if (a0 == a1) continue;
         const typename CellList<D>::ForwardStencil fs = cells.forward_stencil(cell);
         for (Index a = a0; a < a1; ++a) {
-          const Vec<D> xa = x[a]; const RV va = v[a];
+          const Vec<D> xa = x[a], va = v[a];
           const bool fa = fl[a] == kFluidRole;
           const bool fluid_like_a = fa || fl[a] == kBufferRole;  // fluid or buffer
-          const R rho_a = rho[a], pr_a = pr[a], m_a = m[a], V_a = V[a];
-          RV acc_a = RV::Zero();
-          R drho_a = 0, ddt_a = 0; double mv = max_visc;
-          RV gradc_a = RV::Zero();
-          R divr_a = 0;
+          const double rho_a = rho[a], pr_a = pr[a], m_a = m[a], V_a = V[a];
+          Vec<D> acc_a = Vec<D>::Zero();
+          double drho_a = 0.0, ddt_a = 0.0, mv = max_visc;
+          Vec<D> gradc_a = Vec<D>::Zero();
+          double divr_a = 0.0;
           bool near_a = false;
 
           auto pair = [&](Index b) {
-            const RV rab = (xa - x[b]).template cast<float>();
-            const R r2 = rab.squaredNorm();
+            const Vec<D> rab = xa - x[b];
+            const double r2 = rab.squaredNorm();
             const bool fb = fl[b] == kFluidRole;
             if (!fa && !fb) return;  // boundary-boundary pairs do not interact
             // fluid-fluid or fluid-buffer (the buffer particle's own terms are discarded)
             const bool both_fluid = fluid_like_a && (fb || fl[b] == kBufferRole);
-            const R F = R(k.F0) * [&]{ const R s = R(1) - std::sqrt(r2) * R(k.inv2h); return s*s*s; }();  // nabla_a W_ab = F r_ab = -nabla_b W_ba
-            const RV vab = va - v[b];
-            const R vr = vab.dot(rab);
-            const R vis = vr / (r2 + R(k.eta2));
-            mv = std::max(mv, double(std::abs(vis)));
-            const R dv = F * vr;  // v_ab . nabla_a W_ab = v_ba . nabla_b W_ba
-            drho_a += m[b] * dv;  // eq. (7), for a and for b
-            drho[b] += m_a * dv;
+            const double F = k.F(std::sqrt(r2));  // nabla_a W_ab = F r_ab = -nabla_b W_ba
+            const Vec<D> vab = va - v[b];
+            const double vr = vab.dot(rab);
+            const double vis = MonaghanViscosity::rate(vr, r2, k.eta2);
+            mv = std::max(mv, std::abs(vis));
+            const double dv = F * vr;  // v_ab . nabla_a W_ab = v_ba . nabla_b W_ba
+            drho_a += ContinuityEquation::pair(m[b], dv);  // eq. (7), for a and for b
+            drho[b] += ContinuityEquation::pair(m_a, dv);
             if constexpr (kConc) {     // grad C and div r (particle_shifting.hpp)
               gradc_a += (V[b] * F) * rab;
               gradc[b] -= (V_a * F) * rab;
-              const R fr2 = F * r2;  // r_ba . nabla_a W_ab = -F r^2 = r_ab . nabla_b W_ba
+              const double fr2 = F * r2;  // r_ba . nabla_a W_ab = -F r^2 = r_ab . nabla_b W_ba
               divr_a -= V[b] * fr2;
               divr[b] -= V_a * fr2;
             }
-            const R Pi = R(both_fluid ? k.visc_ff : k.visc_fb) * std::min(vis, R(0)) / (rho_a + rho[b]);
-            const R f = (pr_a + pr[b] + Pi) * F;
+            const double Pi = MonaghanViscosity::Pi(both_fluid ? k.visc_ff : k.visc_fb, vis,
+                                                    rho_a + rho[b]);  // eq. (6)
+            const double f = MomentumEquation::bracket_F(pr_a, pr[b], Pi, F);  // eq. (5)
             if (both_fluid) {
               acc_a -= (m[b] * f) * rab;
               acc[b] += (m_a * f) * rab;
               if constexpr (kDdt != Ddt::none) {  // eq. (9): psi_ab and psi_ba
-                double h_ab = 0.0, h_ba = 0.0; const Vec<D> rabd = xa - x[b];
-                if constexpr (kDdt == Ddt::fourtakas8) hs.both<8>(k.g.dot(rabd), h_ab, h_ba);
-                if constexpr (kDdt == Ddt::fourtakas16) hs.both<16>(k.g.dot(rabd), h_ab, h_ba);
-                if constexpr (kDdt == Ddt::fourtakas_pow) hs.both_pow(k.g.dot(rabd), h_ab, h_ba);
-                const R d = rho[b] - rho_a;
-                const R w = R(k.ddt) * (-F);
-                ddt_a += w * (d - R(h_ab)) * V[b];
-                ddt[b] += w * (-d - R(h_ba)) * V_a;
+                double h_ab = 0.0, h_ba = 0.0;
+                if constexpr (kDdt == Ddt::fourtakas8) hs.both<8>(k.g.dot(rab), h_ab, h_ba);
+                if constexpr (kDdt == Ddt::fourtakas16) hs.both<16>(k.g.dot(rab), h_ab, h_ba);
+                if constexpr (kDdt == Ddt::fourtakas_pow) hs.both_pow(k.g.dot(rab), h_ab, h_ba);
+                const double d = rho[b] - rho_a;
+                const double w = k.ddt * (-F);
+                ddt_a += DeltaSph::pair(w, d - h_ab, V[b]);
+                ddt[b] += DeltaSph::pair(w, -d - h_ba, V_a);
               }
             } else if (fa) {  // b is a boundary particle: only a body particle feels the pair
               acc_a -= (m[b] * f) * rab;
@@ -254,7 +253,6 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
   PairConstants<D> k;
   k.r2max = kernel.support() * kernel.support();
   k.F = kernel.grad_factor_in_support();
-  k.F0 = k.F.F0; k.inv2h = k.F.inv_2h;
   k.eta2 = prm.viscosity.eta2(prm.h);
   k.visc_ff = prm.viscosity.coefficient(1.0, prm.h, eos.c0);
   k.visc_fb = prm.viscosity.coefficient(prm.visco_bound_factor, prm.h, eos.c0);
@@ -282,18 +280,18 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
       const std::size_t i = order[s];
       const double rho = P.rho[i];
       assert(rho > 0.0);
-      ws.vel[s] = P.vel[i].template cast<float>();
-      ws.rho[s] = float(rho);
-      ws.p_rho2[s] = float(P.p[i] / (rho * rho));
-      ws.mass[s] = float(P.mass[i]);
-      ws.volume[s] = float(P.mass[i] / rho);
+      ws.vel[s] = P.vel[i];
+      ws.rho[s] = rho;
+      ws.p_rho2[s] = P.p[i] / (rho * rho);
+      ws.mass[s] = P.mass[i];
+      ws.volume[s] = P.mass[i] / rho;
       ws.role[s] = P.kind[i] == ParticleKind::fluid  ? kFluidRole
                    : P.kind[i] == ParticleKind::body ? kBodyRole
                    : is_buffer(P.kind[i])            ? kBufferRole
                                                      : kBoundaryRole;
       ws.acc[s].setZero();
-      ws.drho[s] = 0.0f;
-      ws.ddt[s] = 0.0f;
+      ws.drho[s] = 0.0;
+      ws.ddt[s] = 0.0;
       ws.near_boundary[s] = 0;
       if (conc) {
         ws.grad_c[s].setZero();
@@ -308,16 +306,16 @@ void compute_rates(const Particles<D>& P, const CellList<D>& cells,
     member.for_static(n, [&](std::size_t s) {
       const std::size_t i = order[s];
       if (conc) {
-        out.grad_c[i] = ws.grad_c[s].template cast<double>();
+        out.grad_c[i] = ws.grad_c[s];
         out.div_r[i] = ws.div_r[s];
       }
       if (ws.role[s] == kFluidRole) {
-        out.acc[i] = ws.acc[s].template cast<double>() + prm.gravity;
+        out.acc[i] = ws.acc[s] + prm.gravity;
         const bool use_ddt = mode != Ddt::none && !ws.near_boundary[s];
         out.drho[i] = use_ddt ? ws.drho[s] + ws.ddt[s] : ws.drho[s];
       } else {
         // Body particles: the fluid's pair terms (rigid_body.hpp); other boundaries: prescribed.
-        out.acc[i] = ws.role[s] == kBodyRole ? Vec<D>(ws.acc[s].template cast<double>()) : Vec<D>::Zero();
+        out.acc[i] = ws.role[s] == kBodyRole ? ws.acc[s] : Vec<D>::Zero();
         out.drho[i] = ws.drho[s];
       }
     });

@@ -238,21 +238,19 @@ class InteractionWorkspace {
   /// Bytes held (capacities).
   std::size_t memory_bytes() const;
 
-  using Real = float;
-  using RVec = Eigen::Matrix<float, D, 1>;
   // Slot order, filled by compute_rates (k: slot, i = cells.order()[k]).
-  std::vector<RVec> vel;
-  std::vector<Real> rho;
-  std::vector<Real> p_rho2;
-  std::vector<Real> mass;
-  std::vector<Real> volume;
-  std::vector<std::uint8_t> role;
-  std::vector<RVec> acc;
-  std::vector<Real> drho;
-  std::vector<Real> ddt;
-  std::vector<std::uint8_t> near_boundary;
-  std::vector<RVec> grad_c;
-  std::vector<Real> div_r;
+  std::vector<Vec<D>> vel;       ///< v_i [m/s]
+  std::vector<double> rho;       ///< rho_i [kg/m^3]
+  std::vector<double> p_rho2;    ///< p_i / rho_i^2 [m^5/(kg s^2)]
+  std::vector<double> mass;      ///< m_i [kg]
+  std::vector<double> volume;    ///< V_i = m_i / rho_i [m^D]
+  std::vector<std::uint8_t> role;    ///< the particle's role in the pair loop
+  std::vector<Vec<D>> acc;       ///< sum of the pair terms of eq. (5) [m/s^2]
+  std::vector<double> drho;      ///< sum of eq. (7) [kg/(m^3 s)]
+  std::vector<double> ddt;       ///< sum of eq. (9) [kg/(m^3 s)]
+  std::vector<std::uint8_t> near_boundary;  ///< fluid particle with a boundary neighbour (not buffer)
+  std::vector<Vec<D>> grad_c;    ///< Rates::grad_c (only with InteractionParams::concentration)
+  std::vector<double> div_r;     ///< Rates::div_r (likewise)
   /// The non-empty blocks of cells of each colour (CellList::colour_blocks).
   std::array<std::vector<typename CellList<D>::Block>, CellList<D>::kColours> blocks;
 };
