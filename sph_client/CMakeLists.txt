@@ -34,6 +34,7 @@ add_library(wb_sph_client STATIC
   case/case_file.cpp
   case/vtk_writer.cpp
   case/table_output.cpp
+  case/run_outputs.cpp
   case/case_run.cpp
   case/coupled_boundaries.cpp
   case/floating_bodies.cpp

@@ -6,6 +6,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 
 namespace wavebroker::sph {
@@ -275,31 +276,38 @@ Vec<2> nearest_on_polyline(const std::vector<Vec<2>>& pts, bool closed, const Ve
   return best;
 }
 
-Geometry2 fill_geometry(const GeometrySpec2& spec) {
-  if (!(spec.dp > 0.0 && std::isfinite(spec.dp))) throw InputError("dp: expected a positive number [m]");
-  if (!spec.origin.allFinite()) throw InputError("geometry.origin: expected finite coordinates");
-  if (spec.fluid.empty()) throw InputError("geometry.fluid: expected at least one fluid region");
+namespace {
+
+// The fill's size before anything is filled: every shape and all together under
+// kMaxGeometryWork lattice points.
+void check_work(const GeometrySpec2& spec) {
   const double dp = spec.dp;
   double work = 0.0;
   for (const auto* list : {&spec.fluid, &spec.walls, &spec.bodies}) {
     for (const auto& s : *list) {
       const double w = estimated_points(spec, s);
       if (!(w <= kMaxGeometryWork)) {
-        fail(s, "too large for dp = " + std::to_string(dp) + " m (about " + std::to_string(w) +
-                    " lattice points; the limit is " + std::to_string(kMaxGeometryWork) + ")");
+        fail(s, "too large for dp = " + number_text(dp) + " m (about " + number_text(w) +
+                    " lattice points; the limit is " + number_text(kMaxGeometryWork) + ")");
       }
       work += w;
     }
   }
   if (!(work <= kMaxGeometryWork)) {
-    throw InputError("geometry: the shapes are too large for dp = " + std::to_string(dp) +
-                     " m together (about " + std::to_string(work) + " lattice points)");
+    throw InputError("geometry: the shapes are too large for dp = " + number_text(dp) +
+                     " m together (about " + number_text(work) + " lattice points)");
   }
+}
 
-  // Walls first (they decide which fluid points survive).
+// The candidate points of the walls (duplicates within 0.5 dp dropped) and of the bodies (solid
+// blocks that must not overlap the walls or each other), all in wall_hash.
+struct Solids {
   std::vector<Candidate> walls;
-  Geometry2 out;
-  PointHash wall_hash(0.5 * dp);
+  std::vector<std::vector<Candidate>> bodies;
+};
+
+Solids fill_solids(const GeometrySpec2& spec, PointHash& wall_hash, Geometry2& out) {
+  Solids sd;
   for (const auto& s : spec.walls) {
     for (const auto& c : wall_points(spec, s)) {
       if (wall_hash.any_within(c.x)) {
@@ -307,29 +315,22 @@ Geometry2 fill_geometry(const GeometrySpec2& spec) {
         continue;
       }
       wall_hash.insert(c.x);
-      walls.push_back(c);
+      sd.walls.push_back(c);
     }
   }
-  // Bodies: solid blocks that must not overlap the walls or each other.
-  std::vector<std::vector<Candidate>> bodies;
   for (const auto& s : spec.bodies) {
     if (s.kind != Shape2::Kind::box && s.kind != Shape2::Kind::polygon) {
       fail(s, "shape: a body is a box or a polygon");
     }
-    bodies.push_back(wall_points(spec, s));
-    if (bodies.back().empty()) fail(s, "no lattice point inside at this dp");
-    for (const auto& c : bodies.back()) {
+    sd.bodies.push_back(wall_points(spec, s));
+    if (sd.bodies.back().empty()) fail(s, "no lattice point inside at this dp");
+    for (const auto& c : sd.bodies.back()) {
       if (wall_hash.any_within(c.x)) {
-        fail(s, "overlaps a wall or another body (at x = " + std::to_string(c.x[0]) +
-                    " m, z = " + std::to_string(c.x[1]) + " m)");
+        fail(s, "overlaps a wall or another body (at x = " + number_text(c.x[0]) +
+                    " m, z = " + number_text(c.x[1]) + " m)");
       }
     }
-    for (const auto& c : bodies.back()) wall_hash.insert(c.x);
-  }
-  PointHash near_wall(0.75 * dp);
-  for (const auto& c : walls) near_wall.insert(c.x);
-  for (const auto& b : bodies) {
-    for (const auto& c : b) near_wall.insert(c.x);
+    for (const auto& c : sd.bodies.back()) wall_hash.insert(c.x);
   }
   // A ghost node that falls on another wall particle (a block standing on the tank floor, two
   // walls meeting) has no fluid to extrapolate from: that particle keeps plain DBC (ghost 0).
@@ -339,36 +340,47 @@ Geometry2 fill_geometry(const GeometrySpec2& spec) {
       ++out.ghosts_inside_walls;
     }
   };
-  for (auto& c : walls) check_ghost(c);
-  for (auto& b : bodies) {
+  for (auto& c : sd.walls) check_ghost(c);
+  for (auto& b : sd.bodies) {
     for (auto& c : b) check_ghost(c);
   }
-  const auto behind_a_line = [&](const Vec<2>& x) {
-    for (const auto& s : spec.walls) {
-      if (s.kind != Shape2::Kind::line) continue;
-      for (std::size_t j = 0; j + 1 < s.points.size(); ++j) {
-        const Vec<2> a = s.points[j], b = s.points[j + 1];
-        const Vec<2> t = (b - a).normalized();
-        const Vec<2> n = s.left_side ? Vec<2>(-t[1], t[0]) : Vec<2>(t[1], -t[0]);
-        const double along = (x - a).dot(t);
-        if (along <= 0.0 || along >= (b - a).norm()) continue;  // not across from this segment
-        // Across from segment j and on its wall side, with segment j the nearest: behind it.
-        if ((x - a).dot(n) > 0.0 &&
-            (nearest_on_polyline(s.points, false, x) - nearest_on_segment(a, b, x)).norm() < 1e-12) {
-          return true;
-        }
+  return sd;
+}
+
+// True for a point on the wall side of a line wall, across from its nearest segment.
+bool behind_a_line(const GeometrySpec2& spec, const Vec<2>& x) {
+  for (const auto& s : spec.walls) {
+    if (s.kind != Shape2::Kind::line) continue;
+    for (std::size_t j = 0; j + 1 < s.points.size(); ++j) {
+      const Vec<2> a = s.points[j], b = s.points[j + 1];
+      const Vec<2> t = (b - a).normalized();
+      const Vec<2> n = s.left_side ? Vec<2>(-t[1], t[0]) : Vec<2>(t[1], -t[0]);
+      const double along = (x - a).dot(t);
+      if (along <= 0.0 || along >= (b - a).norm()) continue;  // not across from this segment
+      if ((x - a).dot(n) > 0.0 &&
+          (nearest_on_polyline(s.points, false, x) - nearest_on_segment(a, b, x)).norm() < 1e-12) {
+        return true;
       }
     }
-    return false;
-  };
+  }
+  return false;
+}
 
+// The fluid's candidate points: those of every fluid shape (once), less those within 0.75 dp of
+// a wall or body particle and those behind a line wall.
+std::vector<Candidate> fill_fluid(const GeometrySpec2& spec, const Solids& sd, Geometry2& out) {
+  PointHash near_wall(0.75 * spec.dp);
+  for (const auto& c : sd.walls) near_wall.insert(c.x);
+  for (const auto& b : sd.bodies) {
+    for (const auto& c : b) near_wall.insert(c.x);
+  }
   std::vector<Candidate> fluid;
-  PointHash fluid_hash(0.5 * dp);
+  PointHash fluid_hash(0.5 * spec.dp);
   for (const auto& s : spec.fluid) {
     for (const auto& c : fluid_points(spec, s)) {
       if (fluid_hash.any_within(c.x)) continue;  // in an earlier fluid shape too
       fluid_hash.insert(c.x);
-      if (near_wall.any_within(c.x) || behind_a_line(c.x)) {
+      if (near_wall.any_within(c.x) || behind_a_line(spec, c.x)) {
         ++out.fluid_dropped_near_walls;
         continue;
       }
@@ -378,8 +390,16 @@ Geometry2 fill_geometry(const GeometrySpec2& spec) {
   if (fluid.empty()) {
     throw InputError("geometry.fluid: no fluid particle left (regions empty at this dp, or inside walls)");
   }
+  return fluid;
+}
 
-  // Top of the fluid in every lattice column.
+// The particles, densities hydrostatic below the top of each lattice column's fluid: fluid, then
+// walls (the top of the nearest column with fluid within wall_column_reach), then each body (the
+// highest top over its columns and wall_column_reach beyond: the columns under a floating body
+// end at its bottom, those beside it at the water level).
+void add_particles(const GeometrySpec2& spec, const std::vector<Candidate>& fluid,
+                   const Solids& sd, Geometry2& out) {
+  const double dp = spec.dp;
   const auto column = [&](double x) { return static_cast<long>(std::floor((x - spec.origin[0]) / dp)); };
   std::unordered_map<long, double> top;
   for (const auto& c : fluid) {
@@ -396,7 +416,7 @@ Geometry2 fill_geometry(const GeometrySpec2& spec) {
   const auto add_wall = [&](const Candidate& c, double z_s) {
     out.particles.add(c.x, Vec<2>::Zero(), density(z_s, c.x[1]), m, ParticleKind::wall, c.ghost);
   };
-  for (const auto& c : walls) {
+  for (const auto& c : sd.walls) {
     const long col = column(c.x[0]);
     double z_s = -std::numeric_limits<double>::infinity();
     for (long d = 0; d <= spec.wall_column_reach; ++d) {
@@ -407,9 +427,7 @@ Geometry2 fill_geometry(const GeometrySpec2& spec) {
     }
     add_wall(c, z_s);
   }
-  // A body's particles take the highest fluid top over its columns and wall_column_reach beyond
-  // (the columns under a floating body end at its bottom; those beside it at the water level).
-  for (const auto& b : bodies) {
+  for (const auto& b : sd.bodies) {
     long c0 = column(b.front().x[0]), c1 = c0;
     for (const auto& c : b) {
       c0 = std::min(c0, column(c.x[0]));
@@ -427,8 +445,22 @@ Geometry2 fill_geometry(const GeometrySpec2& spec) {
     }
     out.body_count += b.size();
   }
+}
+
+}  // namespace
+
+Geometry2 fill_geometry(const GeometrySpec2& spec) {
+  if (!(spec.dp > 0.0 && std::isfinite(spec.dp))) throw InputError("dp: expected a positive number [m]");
+  if (!spec.origin.allFinite()) throw InputError("geometry.origin: expected finite coordinates");
+  if (spec.fluid.empty()) throw InputError("geometry.fluid: expected at least one fluid region");
+  check_work(spec);
+  Geometry2 out;
+  PointHash wall_hash(0.5 * spec.dp);
+  const Solids sd = fill_solids(spec, wall_hash, out);  // walls first: they decide which fluid stays
+  const std::vector<Candidate> fluid = fill_fluid(spec, sd, out);
+  add_particles(spec, fluid, sd, out);
   out.fluid_count = fluid.size();
-  out.wall_count = walls.size();
+  out.wall_count = sd.walls.size();
   out.lower = out.upper = out.particles.pos.front();
   for (const auto& x : out.particles.pos) {
     out.lower = out.lower.cwiseMin(x);

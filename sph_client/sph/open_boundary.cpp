@@ -223,23 +223,11 @@ std::size_t OpenBoundaries<D>::fill(Particles<D>& P, double t) {
 }
 
 template <int D>
-OpenBoundaryStep OpenBoundaries<D>::apply(Particles<D>& P, double t) {
+void OpenBoundaries<D>::convert(Particles<D>& P, const std::vector<ZoneValues>& v,
+                                std::vector<std::uint8_t>& drop, std::vector<std::size_t>& zone_idx,
+                                std::vector<Replacement>& replacements, OpenBoundaryStep& out) const {
   const std::size_t nz = zones_.size();
-  OpenBoundaryStep out;
-  out.zone.assign(nz, OpenBoundaryCounts{});
-  std::vector<ZoneValues> v;
-  for (std::size_t k = 0; k < nz; ++k) v.push_back(values_[k].at(t));
-
-  // 1. Conversion.
-  const std::size_t n = P.size();
-  std::vector<std::uint8_t> drop(n, 0);
-  std::vector<std::size_t> zone_idx(n, nz);
-  struct Replacement {
-    Vec<D> x;
-    std::size_t zone;
-  };
-  std::vector<Replacement> replacements;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < drop.size(); ++i) {
     const ParticleKind kind = P.kind[i];
     if (kind == ParticleKind::fluid) {
       for (std::size_t k = 0; k < nz; ++k) {
@@ -279,6 +267,65 @@ OpenBoundaryStep OpenBoundaries<D>::apply(Particles<D>& P, double t) {
       }
     }
   }
+}
+
+template <int D>
+bool OpenBoundaries<D>::compact(Particles<D>& P, const std::vector<std::uint8_t>& drop,
+                                std::vector<std::size_t>& zone_idx) {
+  if (std::find(drop.begin(), drop.end(), 1) == drop.end()) return false;
+  P.for_each_field([&drop](auto& field) {
+    std::size_t w = 0;
+    for (std::size_t r = 0; r < field.size(); ++r) {
+      if (!drop[r]) field[w++] = field[r];
+    }
+    field.resize(w);
+  });
+  std::size_t w = 0;
+  for (std::size_t r = 0; r < drop.size(); ++r) {
+    if (!drop[r]) zone_idx[w++] = zone_idx[r];
+  }
+  zone_idx.resize(w);
+  return true;
+}
+
+template <int D>
+void OpenBoundaries<D>::add_replacements(Particles<D>& P,
+                                         const std::vector<Replacement>& replacements,
+                                         std::vector<std::size_t>& zone_idx,
+                                         OpenBoundaryStep& out) const {
+  const std::size_t n_listed = P.size();
+  const double m = prm_.mass();
+  for (const Replacement& r : replacements) {
+    if (!(r.x[D - 1] < out.z_surface[r.zone])) continue;
+    // A replacement goes where a particle already is when the flow has reversed within the zone
+    // (the zone's particles came back one zone width): creating it anyway stacks buffer
+    // particles and feeds the fluid more mass than leaves it (docs/decisions.md). An occupied
+    // site, as for the refill, gets none.
+    if (occupied(P, cells_, n_listed, r.x)) {
+      ++out.zone[r.zone].skipped;
+      continue;
+    }
+    P.add(r.x, Vec<D>::Zero(), prm_.eos.rho0, m, zones_[r.zone].kind());
+    zone_idx.push_back(r.zone);
+    ++out.zone[r.zone].created;
+    out.zone[r.zone].created_kg += m;
+  }
+}
+
+template <int D>
+OpenBoundaryStep OpenBoundaries<D>::apply(Particles<D>& P, double t) {
+  const std::size_t nz = zones_.size();
+  OpenBoundaryStep out;
+  out.zone.assign(nz, OpenBoundaryCounts{});
+  std::vector<ZoneValues> v;
+  for (std::size_t k = 0; k < nz; ++k) v.push_back(values_[k].at(t));
+
+  // 1. Conversion.
+  const std::size_t n = P.size();
+  std::vector<std::uint8_t> drop(n, 0);
+  std::vector<std::size_t> zone_idx(n, nz);
+  std::vector<Replacement> replacements;
+  convert(P, v, drop, zone_idx, replacements, out);
 
   // 2. Zone surfaces (outlets from the fluid as it is after the conversion).
   out.z_surface.resize(nz);
@@ -298,43 +345,12 @@ OpenBoundaryStep OpenBoundaries<D>::apply(Particles<D>& P, double t) {
     out.zone[k].removed_kg += P.mass[i];
   }
 
-  // 4. Compaction, then the replacements below the surface.
-  const bool any_dropped = std::find(drop.begin(), drop.end(), 1) != drop.end();
-  if (any_dropped) {
-    P.for_each_field([&drop](auto& field) {
-      std::size_t w = 0;
-      for (std::size_t r = 0; r < field.size(); ++r) {
-        if (!drop[r]) field[w++] = field[r];
-      }
-      field.resize(w);
-    });
-    std::size_t w = 0;
-    for (std::size_t r = 0; r < n; ++r) {
-      if (!drop[r]) zone_idx[w++] = zone_idx[r];
-    }
-    zone_idx.resize(w);
-  }
-  // One cell list on the compacted particles serves the replacements, the refill (both check
-  // their own new particles by hand) and the values (the ghost nodes read fluid only).
+  // 4. Compaction, then the replacements below the surface. One cell list on the compacted
+  // particles serves the replacements, the refill (both check their own new particles by hand)
+  // and the values (the ghost nodes read fluid only).
+  const bool any_dropped = compact(P, drop, zone_idx);
   cells_.build(P.pos);
-  const std::size_t n_listed = P.size();
-  const double m = prm_.mass();
-  for (const Replacement& r : replacements) {
-    if (!(r.x[D - 1] < out.z_surface[r.zone])) continue;
-    // A replacement goes where a particle already is when the flow has reversed within the
-    // zone (the zone's particles came back one zone width): creating it anyway stacked buffer
-    // particles on top of each other, 89 -> 136 in an inlet zone of 89 sites over 18 periods,
-    // and their conversion fed the fluid more mass than left it (+6 % in 30 periods, then a
-    // time-step collapse). An occupied site, as for the refill, gets none.
-    if (occupied(P, cells_, n_listed, r.x)) {
-      ++out.zone[r.zone].skipped;
-      continue;
-    }
-    P.add(r.x, Vec<D>::Zero(), prm_.eos.rho0, m, zones_[r.zone].kind());
-    zone_idx.push_back(r.zone);
-    ++out.zone[r.zone].created;
-    out.zone[r.zone].created_kg += m;
-  }
+  add_replacements(P, replacements, zone_idx, out);
 
   // 5. Refill; 6. values.
   if (prm_.refill) refill_zones(P, cells_, zone_idx, out.z_surface, prm_.refill_margin_dp, out.zone);

@@ -197,6 +197,22 @@ class OpenBoundaries {
   std::vector<double> gauge_positions(double offset) const;
 
  private:
+  // A buffer particle that crossed into the fluid leaves a replacement site in its zone.
+  struct Replacement {
+    Vec<D> x;
+    std::size_t zone;
+  };
+  // Step 1 over the n particles: kinds converted, drop[i] and zone_idx[i] set, sites of the
+  // replacements appended; counts into out.zone.
+  void convert(Particles<D>& P, const std::vector<ZoneValues>& v, std::vector<std::uint8_t>& drop,
+               std::vector<std::size_t>& zone_idx, std::vector<Replacement>& replacements,
+               OpenBoundaryStep& out) const;
+  // Step 4: the dropped particles out of P and zone_idx; returns whether any was dropped.
+  static bool compact(Particles<D>& P, const std::vector<std::uint8_t>& drop,
+                      std::vector<std::size_t>& zone_idx);
+  // Step 4: a buffer particle at each replacement site below its zone's surface and free.
+  void add_replacements(Particles<D>& P, const std::vector<Replacement>& replacements,
+                        std::vector<std::size_t>& zone_idx, OpenBoundaryStep& out) const;
   // Step 6 for every buffer particle; zone_idx[i] is i's zone (zone_count() for others).
   void set_values(Particles<D>& P, const CellList<D>& cells,
                   const std::vector<std::size_t>& zone_idx, const std::vector<ZoneValues>& v,
