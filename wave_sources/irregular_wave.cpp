@@ -151,6 +151,23 @@ double IrregularWave::w(double x, double z, double t) const {
   return r * sum;
 }
 
+namespace {
+
+// The indices of z from the highest level to the lowest (stable for equal levels).
+std::vector<std::size_t> top_down(std::span<const double> z) {
+  std::vector<std::size_t> order(z.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (std::is_sorted(z.begin(), z.end())) {
+    std::reverse(order.begin(), order.end());
+  } else if (!std::is_sorted(z.begin(), z.end(), std::greater<>())) {
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return z[a] > z[b]; });
+  }
+  return order;
+}
+
+}  // namespace
+
 std::size_t IrregularWave::u_profile(double x, std::span<const double> z, double t,
                                      std::span<double> out) const {
   const std::size_t n = a_.size();
@@ -180,14 +197,7 @@ std::size_t IrregularWave::u_profile(double x, std::span<const double> z, double
   require_water_column(surface, d);
 
   // Visit the levels from the top down (P then only shrinks, and a P that underflows is right).
-  std::vector<std::size_t> order(z.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  if (std::is_sorted(z.begin(), z.end())) {
-    std::reverse(order.begin(), order.end());
-  } else if (!std::is_sorted(z.begin(), z.end(), std::greater<>())) {
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return z[a] > z[b]; });
-  }
+  const std::vector<std::size_t> order = top_down(z);
 
   // A spacing within this relative tolerance of the last one reuses its step factors. The state's
   // height z_state then moves by the spacing actually applied, so the mismatch (round-off in a
