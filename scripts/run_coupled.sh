@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A coupled SPH run: starts wavebroker on a free port, runs sph_client on a case file against it,
 # waits for both and leaves in DIR the client's output (gauges.csv, diagnostics.csv, run.h5,
-# particles.pvd, body.csv when the case has a body; see docs/case_files.md) and the broker's
-# record broker.h5 and log broker.log. The examples' run.sh scripts call this one.
+# particles.pvd, body.csv when the case has a body, case.json, client.log; see
+# docs/case_files.md) and the broker's record broker.h5 and log broker.log, then judges the run
+# (python3 -m validation report DIR: PNGs and verdict.txt). The examples' run.sh scripts call it.
 # Usage: scripts/run_coupled.sh --case CASE.json --out DIR [--dp DP] [--t-end T] [--source SPEC.json]
 #   --dp       particle spacing [m] (the case's by default)
 #   --t-end    simulated time [s] (the case's by default)
@@ -39,11 +40,15 @@ for _ in $(seq 100); do [ -s "$out/port" ] && break; sleep 0.1; done
 args=(--case "$case_file" --out "$out" --port "$(cat "$out/port")")
 [ -n "$dp" ] && args+=(--case-dp "$dp")
 [ -n "$t_end" ] && args+=(--t-end "$t_end")
-[ -n "$source" ] && args+=(--source "$(cat "$source")")
+[ -n "$source" ] && args+=(--source "$source")
 status=0
 "$build/sph_client/sph_client" "${args[@]}" || status=$?
 kill -TERM $broker 2>/dev/null || true
 wait $broker 2>/dev/null || true
 trap - EXIT
-grep "\[checks\]" "$out/broker.log" | tail -1 || true
-exit $status
+if [ "$status" -ne 0 ]; then
+  echo "run_coupled.sh: sph_client failed (exit $status): see $out/client.log and $out/broker.log" >&2
+  exit $status
+fi
+(cd "$root" && /usr/bin/python3 -m validation report "$out") || true  # the verdict is the run's
+echo "run_coupled.sh: output in $out"

@@ -8,6 +8,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <new>
 
 #include <CLI/CLI.hpp>
@@ -39,8 +40,8 @@ void add_options(CLI::App& app, Args& a) {
                  "SPH case file (JSON): runs it stand-alone, or coupled to the broker at --host "
                  "--port when the case has a \"coupling\" section")
       ->check(CLI::ExistingFile);
-  app.add_option("--out", a.out_dir, "output folder of the case run (created; the log goes to "
-                                     "OUT/client.log too)");
+  app.add_option("--out", a.out_dir, "output folder of the case run (created; it gets the case as "
+                                     "run, case.json, and the log, client.log, too)");
   app.add_option("--t-end", a.t_end, "override the case's time.t_end [s]")->check(positive());
   app.add_option("--case-dp", a.case_dp,
                  "override the case's dp [m] (h keeps its h/dp, or its value when given in m)")
@@ -79,6 +80,12 @@ int run_case_file(const Args& a) {
   if (a.t_end > 0.0 && j.is_object() && j.contains("time") && j["time"].is_object()) {
     j["time"]["t_end"] = a.t_end;
   }
+  if (!a.source_text.empty()) {
+    if (!j.is_object() || !j.contains("coupling") || !j["coupling"].is_object()) {
+      throw InputError("--source: " + a.case_path + " has no \"coupling\" section (a stand-alone case has no wave source)");
+    }
+    j["coupling"]["source"] = json_argument(a.source_text, "--source");
+  }
   sph::CaseSpec spec;
   try {
     spec = sph::read_case(j, "case", std::filesystem::path(a.case_path).parent_path().string());
@@ -86,9 +93,9 @@ int run_case_file(const Args& a) {
     throw InputError(a.case_path + ": " + e.what());
   }
   spec.coupling.client = a.stand_in.client;  // --host, --port, --timeout
-  if (!a.source_text.empty()) spec.coupling.source = json_argument(a.source_text, "--source");
   std::filesystem::create_directories(a.out_dir);
   log_also_to_file(a.out_dir + "/client.log");
+  std::ofstream(a.out_dir + "/case.json") << j.dump(2) << '\n';  // what ran, overrides applied
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   sph::RunSummary s;

@@ -28,5 +28,4 @@ args=(--case "$here/case.json" --dp "$dp" --t-end "$t_end" --out "$out")
 [ -n "$source" ] && args+=(--source "$source")
 status=0
 "$root/scripts/run_coupled.sh" "${args[@]}" || status=$?
-echo "run.sh: output in $out (gauges.csv, broker.h5, diagnostics.csv, particles.pvd)"
 exit $status
