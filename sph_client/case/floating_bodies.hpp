@@ -61,9 +61,8 @@ RigidBodies<2> make_bodies(const std::vector<BodyCase>& bodies, const std::vecto
 /// of mass, gravity not included). Pitch, its rate and the moment are about +y of a right-handed
 /// (x, y, z) with z up: positive from +z towards +x, which is anticlockwise when the x-z plane is
 /// seen from +y (clockwise with x to the right and z up on a page). That is DualSPHysics'
-/// convention and the measured box's (ren2015_floatingbox: its pitch correlates at -0.93 with
-/// the opposite sign and +0.93 with this one, while heave and surge correlate at 0.95 and 0.96),
-/// so body.csv compares with the data as it is. Inside RigidBodies<2> theta is the opposite,
+/// convention and the measured box's (ren2015_floatingbox; docs/decisions.md WB-10), so body.csv
+/// compares with the data as it is. Inside RigidBodies<2> theta is the opposite,
 /// anticlockwise from +x towards +z; the case file's "omega" is about +y like this output.
 std::vector<Column> body_columns();
 std::vector<double> body_row(const RigidBodies<2>& bodies, std::size_t b, double t);

@@ -53,7 +53,7 @@
 namespace wavebroker::sph {
 
 /// Upper bound on the lattice points the shapes may cost together (a polygon with more than 100
-/// vertices counts vertices/100 times): about 2e7 particles, far beyond what this machine runs,
+/// vertices counts vertices/100 times): about 2e7 particles, far beyond a 2-D case's size,
 /// and a clear error instead of exhausting memory.
 inline constexpr double kMaxGeometryWork = 2e7;
 

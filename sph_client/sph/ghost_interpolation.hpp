@@ -69,15 +69,13 @@ enum class GhostMethod : std::uint8_t { first_order = 0, shepard = 1, none = 2 }
 /// (shared/notes/dualsphysics.md section 1, mDBC):
 struct GhostInterpolationParams {
   /// |det A| below this: Shepard. 1e-3 is mDBC's hard-coded limit: |det A| = 1 at full support
-  /// (on a uniform lattice of uniform density), 0.2-0.3 for a ghost node 0.3 dp under a free
-  /// surface, 0.02-0.04 half a dp above it (2-D, 3-D; h = 2 dp; measured in the tests), and it
-  /// falls to 0 as the neighbours collapse onto a line or plane. (DualSPHysics' InOut
+  /// (on a uniform lattice of uniform density), smaller near a free surface (tests), and it falls
+  /// to 0 as the neighbours collapse onto a line or plane. (DualSPHysics' InOut
   /// default 1e+3 switches the first order off altogether; its guide recommends 1e-3 for
   /// first-order extrapolation.)
   double det_min = 1e-3;
   /// ||A_hat||_inf ||A_hat^-1||_inf above this: Shepard. mDBC2's limit 50 (there on
-  /// dp^2 ||A|| ||A^-1||); measured 1.1 at full support, 4.7 at 0.3 dp under a free surface and
-  /// 20.5 half a dp above it. A small |det| alone does not say the solve is unsafe (a uniformly
+  /// dp^2 ||A|| ||A^-1||); about 1 at full support, larger near a free surface (tests). A small |det| alone does not say the solve is unsafe (a uniformly
   /// thin support scales det down without harming the solve) and a det above the limit can still
   /// hide one nearly dependent direction; the condition estimate catches the latter.
   double cond_max = 50.0;

@@ -45,9 +45,8 @@
 // state yet) and then on every euler_every-th step (DualSPHysics' VerletSteps = 40), which ties
 // the odd and even leapfrog sequences back together. One rate evaluation per step. The leapfrog
 // form assumes dt^n = dt^{n-1}; with a variable dt it is used as is, as DualSPHysics does.
-// Measured on an undamped oscillator (tests): second order in the state with or without the
-// Euler steps, but the energy grows linearly in time (third order in dt without Euler steps; the
-// Euler steps add to it), where the Symplectic scheme's stays bounded.
+// Second order in the state with or without the Euler steps, but its energy grows linearly in
+// time on an undamped oscillator, where the Symplectic scheme's stays bounded (tests; SPH-9).
 //
 // Symplectic (position Verlet predictor-corrector; DualSPHysics JSphCpuSingle.cpp:897 and
 // JSphCpu.cpp:1690+ per the note), rates at n, then at n+1/2:

@@ -33,8 +33,7 @@
 //   4. the arrays are compacted and the replacements appended (Particles::for_each_field),
 //      except where a particle of any kind lies within hole_radius of the replacement's site
 //      (skipped): after a flow reversal inside the zone its particles are back there, and a
-//      replacement on top of one stacks buffer particles (their conversion then feeds the fluid
-//      more mass than leaves it).
+//      replacement on top of one would stack buffer particles (docs/decisions.md OB-15).
 //   5. refill: at every lattice site of a zone below z_s (at least refill_margin from the
 //      threshold) with no particle of any kind within hole_radius, a buffer particle is created
 //      (created): a new row when the surface rises, a gap left by an uneven outflow.
@@ -56,9 +55,7 @@
 //   (interaction.hpp) a fluid-buffer pair is a fluid-fluid pair, as DualSPHysics' inout
 //   particles interact as fluid: the fluid sees their pressure p(rho) in eq. (5), their velocity
 //   in eqs. (6) and (7), their density in the delta-SPH term (9), with the fluid's viscosity and
-//   no near-boundary rule; their own rates are unused. (Until 2026-12-22 they were boundary-kind
-//   neighbours, without delta-SPH in a strip 2h wide along each threshold and without viscosity
-//   across it: that drove a circulation at the inlet, docs/validation/open_boundaries.md.)
+//   no near-boundary rule; their own rates are unused (OB-17).
 // - The lattice of the refill is fixed in space (buffer_zone.hpp), not moving with the buffer:
 //   a moving row passes the fixed sites; a missing particle is refilled when its gap passes
 //   within dp - hole_radius of a site (0.2 dp by default), so a hole is filled within
@@ -66,17 +63,16 @@
 // - refill_margin = 1 dp: no site is refilled in the first layer next to the threshold, where the
 //   fluid arrives (outlet) or the buffer leaves (inlet); a refilled particle there would stand in
 //   front of arriving fluid. Replacements (one zone width behind) keep an inflowing zone full.
-// - surface_fit = -0.25 dp: the mass-threshold gauge reads a still lattice surface 0.26 dp above
-//   the top face (H + 0.26 dp at h = 2 dp, measured in the tests); the fit puts z_s on the face,
-//   half a dp from the rows above and below, so a still outlet neither adds nor removes a row.
-//   (DualSPHysics' zsurffit default is -0.5 dp.) measure_eta applies the same fit.
+// - surface_fit = -0.25 dp: the mass-threshold gauge reads a still lattice surface about a quarter
+//   dp above the top face at h = 2 dp (tests); the fit puts z_s on the face, half a dp from the
+//   rows above and below, so a still outlet neither adds nor removes a row (DualSPHysics' zsurffit
+//   default is -0.5 dp). measure_eta applies the same fit.
 // - Re-entry at an inflow. A fluid particle just released by an inlet sits within u dt of the
 //   threshold; pressure noise sends some back across it. Converted at once, each such particle
 //   would become an extra buffer particle, cross again and get a second replacement: the zone
-//   fills up without bound (measured: 42 re-entries for 90 crossings in the uniform current).
-//   Where the imposed u points into the fluid, a fluid particle therefore converts only deeper
-//   than reentry_depth = 0.5 dp; closer, it stays fluid and the incoming buffer pushes it out
-//   (measured: no re-entry left). Where u points out of the fluid or is zero (outlets, flow
+//   fills up without bound. Where the imposed u points into the fluid, a fluid particle therefore
+//   converts only deeper than reentry_depth = 0.5 dp; closer, it stays fluid and the incoming
+//   buffer pushes it out (OB-16). Where u points out of the fluid or is zero (outlets, flow
 //   reversal, still water) it converts as soon as it crosses.
 // - Mass: created particles get particle_mass (rho0 dp^D by default), converted ones keep theirs.
 //   The bookkeeping closes exactly in particles: fluid(t) = fluid(0) + inflow - outflow - lost,

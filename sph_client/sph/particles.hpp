@@ -13,8 +13,8 @@ namespace wavebroker::sph {
 enum class ParticleKind : std::uint8_t {
   fluid = 0,   ///< moves with the flow
   wall = 1,    ///< dynamic boundary particle: density evolves, position fixed or prescribed
-  inlet = 2,   ///< open-boundary buffer particle at the inlet (later issue)
-  outlet = 3,  ///< open-boundary buffer particle at the outlet (later issue)
+  inlet = 2,   ///< open-boundary buffer particle at the inlet (open_boundary.hpp)
+  outlet = 3,  ///< open-boundary buffer particle at the outlet
   body = 4,    ///< part of a rigid body (rigid_body.hpp): moved with it, feels the fluid's force
 };
 

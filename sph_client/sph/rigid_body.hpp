@@ -48,7 +48,7 @@
 // world axes): its acceleration is zero, so it keeps its initial velocity (zero by default). A
 // body with every DOF fixed is a fixed structure whose force is still measured.
 //
-// Driven bodies (BodySpec::driven: a wavemaker paddle, sph_client/case/wavemaker.hpp): the motion
+// Driven bodies (BodySpec::driven: a wavemaker paddle, wave_theory/piston_wavemaker.hpp): the motion
 // is prescribed, a translation X(t) = X0 + s(t), V = s'(t), no rotation, evaluated at the stage's
 // own time (predictor t^n + dt/2, corrector and Verlet t^n + dt; the bodies count their time from
 // 0 with the solver's steps). The fluid's force on them is still summed (the paddle force).

@@ -39,9 +39,8 @@
 // excludes OUTPOS particles (shared/notes/dualsphysics.md section 2), but never silently: the
 // count is in health() and the runner logs it. Keeping such particles is worse than removing
 // them: one that spills over a wall falls freely outside the domain, its speed grows without
-// bound, and with it the sound-speed bound 10 |v|max of the time step (a dam break at dp = 0.02 m
-// went from dt = 6e-5 s to 3e-7 s that way). exclude_out_of_domain = false keeps them (counted
-// in left_domain). A particle with a bad density is counted, not removed.
+// bound, and with it the sound-speed bound 10 |v|max of the time step (SPH-12).
+// exclude_out_of_domain = false keeps them (counted in left_domain). A particle with a bad density is counted, not removed.
 //
 // Pressure inside the rates functor. The integrators hand the functor a const Particles&, and
 // compute_rates reads P.p, so p must be updated on that state first. Both integrators evaluate
