@@ -10,7 +10,7 @@
 Common options: --runs DIR (default build/validation; build/validation-quick with --quick),
 --jobs N (runs at a time; default the scenario's), --quick (every scenario shortened: a smoke
 check, not the claim), --out DIR (pages; default docs/results, RUNS/pages with --quick),
---force (rerun finished runs), --threads N (every run's OpenMP threads; 1 with --quick).
+--force (rerun finished runs), --threads N (every run's SPH threads (sph_client --threads); 1 with --quick).
 The executables: $WAVEBROKER_BUILD (default build/).
 """
 from __future__ import annotations
@@ -30,7 +30,7 @@ def _options(p: argparse.ArgumentParser, pages) -> None:
     p.add_argument("--jobs", type=int, help="runs at a time (default: the scenario's)")
     p.add_argument("--quick", action="store_true", help="shortened scenarios (a smoke check)")
     p.add_argument("--force", action="store_true", help="rerun runs that have finished")
-    p.add_argument("--threads", type=int, help="OpenMP threads of every run (default: each run's own; 1 with --quick)")
+    p.add_argument("--threads", type=int, help="SPH threads (sph_client --threads) of every run (default: each run's own; 1 with --quick)")
 
 
 def parser() -> argparse.ArgumentParser:

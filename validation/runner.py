@@ -111,12 +111,13 @@ def run(spec: RunSpec, runs_dir, force: bool = False) -> Path:
     (d / "case.json").write_text(json.dumps(case, indent=1) + "\n")
     for name, content in files.items():
         (d / name).write_text(json.dumps(content, indent=1) + "\n")
-    cmd = [str(paths.client_exe()), "--case", str(d / "case.json"), "--out", str(d), "--log-level", "info"]
+    cmd = [str(paths.client_exe()), "--case", str(d / "case.json"), "--out", str(d), "--log-level", "info",
+           "--threads", str(spec.threads)]
     broker = None
     if mode == "coupled":
         broker, port = _start_broker(d)
         cmd += ["--port", str(port)]
-    env = dict(os.environ, OMP_NUM_THREADS=str(spec.threads))
+    env = dict(os.environ)
     start = time.monotonic()
     try:
         client = subprocess.Popen(cmd, env=env, stdout=open(d / "client.log", "w"), stderr=subprocess.STDOUT)

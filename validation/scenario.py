@@ -15,7 +15,7 @@ Run fields (all optional but `name` and `case`):
   set           {"dotted.path": value}: keys set in the case ("time.t_end", "coupling.gauges_x",
                 "geometry.fluid.0.upper"; list items by index); applied after flume_length
   unset         ["dotted.path", ...]: keys removed from the case
-  threads       OpenMP threads of the client (default 1)
+  threads       SPH threads (sph_client --threads) of the client (default 1)
   measure       what the page measures (windows, gauges; the page module documents its keys)
   quick         run fields merged over the run's own for `--quick` (a short smoke version)
   note          one line the page may quote

@@ -17,7 +17,7 @@ args = sys.argv[1:]
 out = args[args.index("--out") + 1]
 case = json.load(open(args[args.index("--case") + 1]))
 with open(os.path.join(os.path.dirname(out), "calls.txt"), "a") as f:
-    f.write(" ".join(args) + " OMP=" + os.environ.get("OMP_NUM_THREADS", "") + "\\n")
+    f.write(" ".join(args) + "\\n")
 open(os.path.join(out, "diagnostics.csv"), "w").write("t,fluid,excluded\\n0,10,0\\n1,10,0\\n")
 print("[sph] [info] done: t = 1.0000 s in 10 steps, 0.1 s wall")
 sys.exit(3 if "fail" in case["name"] else 0)

@@ -33,7 +33,7 @@ def test_coupled_and_standalone_runs(tmp_path, build):
     c = calls(runs)
     assert len(c) == 2
     coupled = next(x for x in c if "/c/case.json" in x)
-    assert "--port 12345" in coupled and coupled.endswith("OMP=2")
+    assert "--port 12345" in coupled and "--threads 2" in coupled
     assert "--port" not in next(x for x in c if "/s/case.json" in x)
     assert json.loads((runs / "c" / "case.json").read_text())["dp"] == 0.04
     assert runner.Done.read(runs / "c").rc == 0 and (runs / "c" / "broker.log").exists()
