@@ -22,6 +22,7 @@ wb_test(test_protocol protocol/test_frame.cpp protocol/test_codec.cpp protocol/t
 add_executable(test_wave_theory wave_theory/test_dispersion.cpp wave_theory/test_piston_wavemaker.cpp
   wave_theory/test_zero_crossing.cpp)
 target_link_libraries(test_wave_theory PRIVATE wb_wave_theory GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_wave_theory PRIVATE WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
 gtest_discover_tests(test_wave_theory DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 wb_test(test_wave_sources wave_sources/test_linear_wave.cpp
   wave_sources/test_stokes.cpp wave_sources/test_stream_function.cpp
