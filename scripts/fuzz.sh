@@ -3,6 +3,7 @@
 # bounded time over the committed corpus. New inputs go to a scratch folder, not into the repo.
 # Usage: scripts/fuzz.sh [seconds]   (default 60)
 set -euo pipefail
+case "${1:-}" in -h|--help) sed -n 2,4p "$0"; exit 0 ;; esac
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
 build=build-fuzz
