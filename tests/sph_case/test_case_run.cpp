@@ -102,7 +102,7 @@ TEST(CaseRun, CoarseDamBreakWritesEveryOutput) {
   ASSERT_GE(rows.size(), 20u);
   // The front only advances, and by t = 0.2 s it has moved: T = t sqrt(2 g / a) = 1.28, where
   // Koshizuka & Oka measured Z = x/a = 1.6 (a = 0.48 m here; coarse, so only the direction is
-  // asserted here; the validation is scripts/validate_dambreak.sh).
+  // asserted here; the validation is docs/results/dambreak.md).
   for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_GE(rows[k][1], rows[k - 1][1] - 1e-12);
   EXPECT_GT(rows.back()[1], 0.48 * 1.3);
   // The column's base pressure starts hydrostatic, rho g (0.96 - 0.1) within 5 %, and falls.
