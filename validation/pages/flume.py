@@ -81,8 +81,9 @@ def run_section(ctx: Context, spec) -> list[str]:
 
 
 def speed_section(ctx: Context) -> list[str]:
-    ref = ctx.scenario.extra["dualsphysics"]
-    lines = ["", "## Speed against DualSPHysics' inlet flume", ""]
+    """The speed run's wall time. No ratio to DualSPHysics: its inlet flume was not run side by
+    side (the side-by-side comparison is the dam break's, docs/results/benchmarks.md)."""
+    lines = ["", "## Speed", ""]
     run, done = ctx.load("speed"), ctx.done("speed")
     if run is None or run.log.wall is None:
         return lines + [ctx.state("speed")]
@@ -90,12 +91,9 @@ def speed_section(ctx: Context) -> list[str]:
     k = run.case["coupling"]
     label = f"wavebroker + sph_client, dp {run.dp:g} m, {k['outlet_x'] - k.get('inlet_x', 0.0):g} m"
     rows = [[label, str(run.log.particles), str(done.threads),
-             f"{run.log.t_end:.2f}", str(run.log.steps), f"{run.log.wall:.1f}", f"{per_s:.0f}"],
-            ["DualSPHysics 5.4, Waves2D inlet flume", ref["particles"], str(ref["threads"]), "0.50", "5,766",
-             "174.3", str(ref["wall_per_simulated_second"])]]
-    lines += table(["run", "particles", "threads", "simulated [s]", "steps", "wall [s]", "wall per simulated s [s]"], rows)
-    return lines + ["", f"DualSPHysics / ours = {ref['wall_per_simulated_second'] / per_s:.2f}. "
-                        f"DualSPHysics' figure: {ref['source']}."]
+             f"{run.log.t_end:.2f}", str(run.log.steps), f"{run.log.wall:.1f}", f"{per_s:.0f}"]]
+    return lines + table(["run", "particles", "threads", "simulated [s]", "steps", "wall [s]",
+                          "wall per simulated s [s]"], rows)
 
 
 def render(ctx: Context) -> list[str]:
