@@ -114,12 +114,12 @@ TEST(CaseFile, ExamplesCarryOnlyWhatIsParticularToTheirScene) {
     }
     std::printf("%s: %d scene keys, each one differs from the default\n", name, checked);
   }
-  // The coupled examples take the default buffer layers and gauge distance.
+  // The coupled examples take the default buffer layers, gauge distance and absorption.
   for (const char* name : {"flume_2d", "floating_box_2d"}) {
     const nlohmann::json j =
         load_case_json(std::string(WAVEBROKER_ROOT_DIR "/examples/") + name + "/case.json");
-    EXPECT_FALSE(j["coupling"].contains("layers")) << name;
-    EXPECT_FALSE(j["coupling"].contains("gauge_offset")) << name;
+    for (const char* key : {"layers", "gauge_offset", "absorption"})
+      EXPECT_FALSE(j["coupling"].contains(key)) << name << ": coupling." << key;
   }
 }
 
