@@ -38,7 +38,6 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(CLI11 REQUIRED)
-find_package(OpenMP REQUIRED)
 
 add_subdirectory(wave_theory)
 add_subdirectory(wave_sources)

@@ -1,4 +1,4 @@
-# bench: speed is measured here, not in tests. Results: docs/benchmarks.md (scripts/bench.sh).
+# bench: speed is measured here, not in tests. Results: docs/results/benchmarks.md (scripts/bench.sh).
 add_executable(bench_step_latency step_latency.cpp)
 target_link_libraries(bench_step_latency PRIVATE wb_server wb_sph_client)
 

@@ -5,7 +5,7 @@
 # threads, and 2 threads beside a busy process (`yes`). Prints a markdown table: the median wall
 # time over the window of N runs each, steps/s, and the ratio of the wall times side by side.
 # Usage: bench/dambreak_vs_dualsphysics.sh [--t-end T=0.2] [--reps N=2] [--build DIR=build]
-#   DualSPHysics (built outside this repository from its public source; see docs/benchmarks.md):
+#   DualSPHysics (built outside this repository from its public source; see docs/results/benchmarks.md):
 #   DUALSPHYSICS_BIN  the solver, e.g. .../bin/linux/DualSPHysics5.4CPU_linux64
 #   GENCASE_BIN       GenCase_linux64 (not in DualSPHysics' repository: jmdalonso/DualSPHysicsPerformanceTest)
 #   DUALSPHYSICS_CASE .../examples/main/01_DamBreak/CaseDambreakVal2D_Def.xml

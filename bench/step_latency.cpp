@@ -1,4 +1,4 @@
-// Step-exchange benchmark over loopback. Prints a markdown table (docs/benchmarks.md keeps it).
+// Step-exchange benchmark over loopback. Prints a markdown table (docs/results/benchmarks.md keeps it).
 //
 //  1. Round trip of one coupling step (64 inlet + 64 outlet levels, 2 gauges): p50/p99/mean,
 //     for the broker and, as the baseline in the same run, for a bare echo server that answers

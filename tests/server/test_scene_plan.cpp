@@ -63,7 +63,7 @@ TEST(ScenePlan, ScreeningAnEmptyFlumeAndACheaperTheoryForASmallWave) {
 
 TEST(ScenePlan, PromisesOnlyWhatHasBeenMeasured) {
   // screening and paper promise the incident wave's K_D and RMS error (what
-  // scripts/plan_check.py runs and checks) where kd >= 1.2; fine has not been measured and
+  // the plan_check validation scenario runs and checks) where kd >= 1.2; fine has not been measured and
   // promises nothing.
   nlohmann::json s = nlohmann::json::parse(R"({"wave": {"H": 0.1, "T": 1.2, "depth": 0.4}})");
   for (const char* level : {"screening", "paper"}) {

@@ -108,7 +108,7 @@ TEST(TwoWayCoupling, NudgingTakesOneMinusExpOfMinusDtOverTauOfTheDifferencePerSt
 // A body that takes energy out of the wave, as the broker sees it: eta_SPH is the model's own
 // incident wave (H = 0.1 m, T = 1.2 s, d = 0.4 m) before the body and a wave of 0.06 m behind it,
 // with 1 mm of particle noise, sampled every 0.08 m outside the mask [1.0, 2.1] m like the
-// heaving box with a damper (scripts/pto_scene.py), without the model's smoothing. Overwriting
+// heaving box with a damper (validation/scenarios/two_way.json), without the model's smoothing. Overwriting
 // (the paper's a = 1, removed) broke this model at t = 10.3 s (the surface reached the bed at
 // x = 2.6 m, where the mask's ramp ends), as the damped box's recorded eta_SPH did at 14.8 s with
 // smoothing; nudged with tau = 0.05 s it runs 15 s (at most 11 GMRES iterations a solve,

@@ -64,7 +64,7 @@ TEST(FloatingBodies, HalfDensityBoxSettlesAtItsArchimedesDraftAndStaysLevel) {
 // The natural period from the decay (damped period between the first two troughs, corrected by
 // the logarithmic decrement) must lie between the two: added mass present, but not more than
 // the high-frequency value (the heave added mass of a box of B/T ~ 3 near this frequency lies
-// below it). A loose check by design; the number it prints is in docs/validation/floating_box.md.
+// below it). A loose check by design; it prints the measured period and added mass.
 TEST(FloatingBodies, ReleasedBoxHeavesWithAnAddedMassBetweenNoneAndTheHighFrequencyLimit) {
   const auto j = tank_case(3.0, 0.4, 1.6,
                            R"({"name": "box", "shape": "box", "lower": [1.35, 0.32],

@@ -1,6 +1,6 @@
 // The FNPF model against analytic solutions (still water, the linear standing wave with its
 // observed orders in dx and dt), against the stream-function wave in the 20 m flume of the
-// OceanWave3D anchor (docs/validation/fnpf.md), its spec errors and the two-way blending hook.
+// OceanWave3D anchor (docs/results/fnpf.md), its spec errors and the two-way blending hook.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -205,7 +205,7 @@ std::string spec_error(const nlohmann::json& spec) {
 /// [T], the mean zero-crossing height ratio, the mean level [m], and u under the crest: at each of
 /// `levels`, the mean over the 10 periods of each period's largest u, against the target's.
 /// (The largest over all 10 is 2 % higher: the wave heights vary by about 1.5 % from one wave to
-/// the next, docs/validation/fnpf.md.)
+/// the next.)
 struct FlumeFigures {
   double amplitude = 0.0, phase = 0.0, height = 0.0, mean = 0.0, iterations = 0.0;
   std::vector<double> levels = {-0.35, -0.2, -0.1, 0.0}, u_ratio;
@@ -285,7 +285,7 @@ TEST(FnpfFlume, TheExampleSpecMeetsTheIssueTargetsAtNineMetres) {
   // examples/fnpf_flume/fnpf.json (dt = 0.012 s): the issue's targets at x = 9 m over the last
   // 10 of 30 periods: height within 1 %, phase error under 1 % of T, u under the crest within
   // 2 % (measured 0.9985, -0.88 %, -1.2..-0.3 %; the mean-level drift and the reflection are
-  // measured by scripts/fnpf_validation.py).
+  // on docs/results/fnpf.md).
   std::ifstream in(std::string(WAVEBROKER_ROOT_DIR) + "/examples/fnpf_flume/fnpf.json");
   ASSERT_TRUE(in) << "examples/fnpf_flume/fnpf.json";
   const FlumeFigures f = measure_flume(nlohmann::json::parse(in));
@@ -444,7 +444,7 @@ TEST(FnpfFlume, LinearShoalingOverAMildSlopeFollowsGreensLaw) {
   // Airy H = 0.01 m, T = 1.5 s from 0.4 m up a 1:100 slope to 0.2 m (x = 10..30 m): the
   // first-harmonic amplitude on the shallow flat against the linear shoaling coefficient
   // K_s = sqrt(cg(0.4) / cg(0.2)) = 1.0844, each side the mean of three gauges half a
-  // wavelength apart (the ripple of the ~1.5 % reflection, docs/validation/fnpf/shoaling.md).
+  // wavelength apart (the ripple of the ~1.5 % reflection).
   const double T = 1.5, dt = T / 40.0, omega = 2.0 * std::numbers::pi / T;
   const nlohmann::json spec = {
       {"kind", "fnpf"}, {"length", 40.0}, {"dx", 0.1}, {"levels", 9}, {"dt", dt},
