@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/format.hpp"
 #include "protocol/frame.hpp"
 
 namespace wavebroker::client {
@@ -39,7 +40,12 @@ timeval to_timeval(double seconds) {
 
 }  // namespace
 
-CouplingClient::CouplingClient(ClientOptions options) : options_(std::move(options)) {}
+CouplingClient::CouplingClient(ClientOptions options) : options_(std::move(options)) {
+  if (!(options_.timeout > 0.0 && options_.timeout <= kMaxTimeout)) {
+    throw CouplingError("timeout " + number_text(options_.timeout) + " s: expected (0, " +
+                        number_text(kMaxTimeout) + "] s");
+  }
+}
 
 CouplingClient::~CouplingClient() { close_socket(); }
 
@@ -70,7 +76,7 @@ const protocol::Welcome& CouplingClient::connect(const protocol::Scene& scene,
     ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     if (::connect(fd_, a->ai_addr, a->ai_addrlen) != 0) {
       last_error = errno == EINPROGRESS || errno == EAGAIN
-                       ? "no answer within " + std::to_string(options_.timeout) + " s"
+                       ? "no answer within " + number_text(options_.timeout) + " s"
                        : errno_text();
       close_socket();
     }
@@ -112,8 +118,8 @@ const protocol::StepReply& CouplingClient::step(std::span<const double> eta_gaug
   }
   if (std::abs(v.t - (req.t + req.dt)) > 1e-9 * std::max(1.0, std::abs(v.t))) {
     throw CouplingError("step_reply " + std::to_string(reply_.step) + " holds for t = " +
-                        std::to_string(v.t) + " s, expected t + dt = " +
-                        std::to_string(req.t + req.dt) + " s");
+                        number_text(v.t) + " s, expected t + dt = " +
+                        number_text(req.t + req.dt) + " s");
   }
   if (v.u_in.size() != scene_.inlet.z.size() || v.u_out.size() != scene_.outlet.z.size() ||
       v.eta_target.size() != scene_.gauge_x.size()) {
@@ -154,7 +160,7 @@ void CouplingClient::send(const protocol::Bytes& frame) {
     if (n <= 0) {
       const bool timeout = errno == EAGAIN || errno == EWOULDBLOCK;
       const std::string why = timeout ? "the broker took nothing for " +
-                                            std::to_string(options_.timeout) + " s"
+                                            number_text(options_.timeout) + " s"
                                       : errno_text();
       close_socket();
       throw CouplingError("sending to the broker failed: " + why);
@@ -178,7 +184,7 @@ CouplingClient::Received CouplingClient::receive() {
         const std::string why = errno_text();
         close_socket();
         throw CouplingError(timeout ? "no answer from the broker within " +
-                                          std::to_string(options_.timeout) + " s"
+                                          number_text(options_.timeout) + " s"
                                     : "receiving from the broker failed: " + why);
       }
       got += static_cast<std::size_t>(n);

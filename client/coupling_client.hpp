@@ -26,10 +26,13 @@
 
 namespace wavebroker::client {
 
+/// [s] the longest timeout a client takes (one day).
+inline constexpr double kMaxTimeout = 86400.0;
+
 struct ClientOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = 50007;
-  double timeout = 30.0;  ///< [s] for connect and for each reply
+  double timeout = 30.0;  ///< [s] for connect and for each reply, in (0, kMaxTimeout]
   std::string client_name = "sph_client";
   std::uint32_t max_payload = 64u << 20;  ///< largest reply accepted [bytes] (broker's own maximum)
 };

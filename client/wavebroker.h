@@ -18,8 +18,9 @@
  *   }
  *   wb_bye(c);                                 // ends the session and frees c
  *
- * Every function but wb_connect returns 0 on success, else the broker's error code (1-17,
- * PROTOCOL.md section 7) when the broker sent an error frame, or -1 for any other failure; the
+ * Every function but wb_connect returns 0 on success, else the broker's error code (>= 1;
+ * PROTOCOL.md section 7 lists 1-17) when the broker sent an error frame, or -1 for any other
+ * failure (a NULL argument among them); the
  * text is wb_error(c). The arrays a wb_values points to belong to the client and stay valid until
  * its next call. Not thread-safe: one client per thread.
  */
@@ -83,7 +84,7 @@ typedef struct wb_client wb_client;
 void wb_scene_init(wb_scene* scene);
 
 /* Connects to the broker at host:port, sends the hello and waits for the welcome (timeout_s for
- * the connection and for every reply). source_json: a wave-source spec as JSON text
+ * the connection and for every reply; 0 for 30 s, else in (0, 86400]). source_json: a wave-source spec as JSON text
  * (docs/wave_sources.md), or NULL for the broker's default. NULL on failure: wb_last_error(). */
 wb_client* wb_connect(const char* host, uint16_t port, double timeout_s, const char* client_name,
                       const wb_scene* scene, const char* source_json);
@@ -107,8 +108,8 @@ uint64_t wb_session_id(const wb_client* client);
 /* The text of the client's last failure ("" when none). */
 const char* wb_error(const wb_client* client);
 
-/* Ends the session (bye, and the broker's bye) and frees the client; NULL is ignored. Returns as
- * the others; the client is freed either way. */
+/* Ends the session (bye, and the broker's bye) and frees the client. Returns as the others (-1
+ * for NULL, which it otherwise ignores); the client is freed either way. */
 int wb_bye(wb_client* client);
 
 /* Frees the client without a bye (after a failure). NULL is ignored. */

@@ -32,8 +32,19 @@ namespace {
 
 thread_local std::string g_last_error;
 
-std::vector<double> copy_of(const double* p, std::size_t n) {
-  return p ? std::vector<double>(p, p + n) : std::vector<double>(n, 0.0);
+// The n values at p; NULL is allowed only for n = 0.
+std::vector<double> copy_of(const double* p, std::size_t n, const char* what) {
+  if (n > 0 && !p) throw std::invalid_argument(std::string("wb_connect: scene.") + what + " is NULL");
+  return n > 0 ? std::vector<double>(p, p + n) : std::vector<double>{};
+}
+
+// Keeps the text of a failure; never throws (it runs inside handlers on the C boundary).
+void keep(std::string& where, const char* what) noexcept {
+  try {
+    where = what;
+  } catch (...) {
+    where.clear();
+  }
 }
 
 protocol::Scene to_scene(const wb_scene& s) {
@@ -43,13 +54,14 @@ protocol::Scene to_scene(const wb_scene& s) {
   out.dp = s.dp;
   out.dt_coupling = s.dt_coupling;
   out.t_start = s.t_start;
-  out.inlet = {s.inlet.x, copy_of(s.inlet.z, s.inlet.n_z)};
-  out.outlet = {s.outlet.x, copy_of(s.outlet.z, s.outlet.n_z)};
+  out.inlet = {s.inlet.x, copy_of(s.inlet.z, s.inlet.n_z, "inlet.z")};
+  out.outlet = {s.outlet.x, copy_of(s.outlet.z, s.outlet.n_z, "outlet.z")};
   out.gauge_x = {s.wg_in_x, s.wg_out_x};
-  for (std::size_t k = 0; k < s.n_gauges; ++k) out.gauge_x.push_back(s.gauges_x[k]);
+  const std::vector<double> gauges = copy_of(s.gauges_x, s.n_gauges, "gauges_x");
+  out.gauge_x.insert(out.gauge_x.end(), gauges.begin(), gauges.end());
   out.absorption = s.absorption != 0;
   if (s.n_two_way > 0) {
-    out.two_way_x = copy_of(s.two_way_x, s.n_two_way);
+    out.two_way_x = copy_of(s.two_way_x, s.n_two_way, "two_way_x");
     protocol::TwoWaySettings w;
     w.relax_width = s.two_way_relax_width;
     w.mask_begin = s.two_way_mask_begin;
@@ -72,21 +84,25 @@ void fill(const protocol::BoundaryValues& v, std::uint32_t flags, wb_values* out
   out->flags = flags;
 }
 
-// Runs f, turning any exception into the C return convention and the client's error text.
+// Runs f, turning any exception into the C return convention and the client's error text: the
+// broker's error code (>= 1) for an error frame, else -1.
 template <class F>
-int guarded(wb_client* c, F&& f) {
+int guarded(wb_client* c, F&& f) noexcept {
   if (!c) return -1;
   try {
     f();
     c->error.clear();
     return 0;
   } catch (const CouplingError& e) {
-    c->error = e.what();
-    return e.code() ? static_cast<int>(*e.code()) : -1;
+    keep(c->error, e.what());
+    const int code = e.code() ? static_cast<int>(*e.code()) : -1;
+    return code >= 1 ? code : -1;
   } catch (const std::exception& e) {
-    c->error = e.what();
-    return -1;
+    keep(c->error, e.what());
+  } catch (...) {
+    keep(c->error, "unknown failure");
   }
+  return -1;
 }
 
 }  // namespace
@@ -107,7 +123,7 @@ wb_client* wb_connect(const char* host, uint16_t port, double timeout_s, const c
     ClientOptions o;
     if (host) o.host = host;
     o.port = port;
-    if (timeout_s > 0.0) o.timeout = timeout_s;
+    if (timeout_s != 0.0) o.timeout = timeout_s;  // 0: the default; the client checks the range
     if (client_name) o.client_name = client_name;
     auto c = std::make_unique<wb_client>();
     c->cpp = std::make_unique<CouplingClient>(o);
@@ -125,7 +141,9 @@ wb_client* wb_connect(const char* host, uint16_t port, double timeout_s, const c
     g_last_error.clear();
     return c.release();
   } catch (const std::exception& e) {
-    g_last_error = e.what();
+    keep(g_last_error, e.what());
+  } catch (...) {
+    keep(g_last_error, "wb_connect: unknown failure");
   }
   return nullptr;
 }

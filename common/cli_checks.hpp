@@ -12,45 +12,34 @@
 
 namespace wavebroker::cli {
 
-/// A finite number > 0.
-inline CLI::Validator positive() {
+/// A validator from a check of the parsed number (true: accepted) and the words for its range.
+template <class Accept>
+CLI::Validator number_check(Accept accept, const std::string& range, const std::string& words) {
   return CLI::Validator(
-      [](std::string& s) -> std::string {
+      [accept, words](std::string& s) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(s.c_str(), &end);
         if (end == s.c_str() || *end != '\0') return "expected a number, got " + excerpt(s, 32);
-        if (!(v > 0.0) || !std::isfinite(v)) return "expected a positive number, got " + s;
+        if (!std::isfinite(v) || !accept(v)) return "expected " + words + ", got " + s;  // a number
         return {};
       },
-      "> 0");
+      range);
+}
+
+/// A finite number > 0.
+inline CLI::Validator positive() {
+  return number_check([](double v) { return v > 0.0; }, "> 0", "a positive number");
 }
 
 /// A finite number >= 0.
 inline CLI::Validator non_negative() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (end == s.c_str() || *end != '\0') return "expected a number, got " + excerpt(s, 32);
-        if (!(v >= 0.0) || !std::isfinite(v)) return "expected a number >= 0, got " + s;
-        return {};
-      },
-      ">= 0");
+  return number_check([](double v) { return v >= 0.0; }, ">= 0", "a number >= 0");
 }
 
 /// A finite number in [lo, hi].
 inline CLI::Validator in_range(double lo, double hi) {
-  return CLI::Validator(
-      [lo, hi](std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        if (end == s.c_str() || *end != '\0') return "expected a number, got " + excerpt(s, 32);
-        if (!(v >= lo && v <= hi)) {
-          return "expected a number in [" + number_text(lo) + ", " + number_text(hi) + "], got " + s;
-        }
-        return {};
-      },
-      "[" + number_text(lo) + ", " + number_text(hi) + "]");
+  const std::string range = "[" + number_text(lo) + ", " + number_text(hi) + "]";
+  return number_check([lo, hi](double v) { return v >= lo && v <= hi; }, range, "a number in " + range);
 }
 
 }  // namespace wavebroker::cli

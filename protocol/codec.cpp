@@ -233,7 +233,7 @@ ErrorMessage decode_error(ByteSpan payload) {
   return json_payload([&] {
     JsonFields f(j, "error");
     const std::uint64_t code = f.unsigned_integer("code");
-    if (code > 0xFFFF) f.fail("code", "out of range");
+    if (code == 0 || code > 0xFFFF) f.fail("code", "expected 1-65535 (PROTOCOL.md section 7)");
     return ErrorMessage{static_cast<ErrorCode>(code), f.string_or("message", "")};
   });
 }

@@ -154,7 +154,7 @@ void check_step(const StepRequest& r, const StepExpectation& e, const Scene& sce
                             std::to_string(scene.gauge_x.size()) + " and " +
                             std::to_string(scene.two_way_x.size()));
   }
-  require_finite(r.eta_gauge, "step_request.eta_gauge", e.nan_gauge);
+  require_finite(r.eta_gauge, "step_request.eta_gauge", true);  // [A4]: NaN, no water
   require_finite(r.eta_two_way, "step_request.eta_two_way", e.nan_two_way);
 }
 

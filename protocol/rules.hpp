@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "protocol/messages.hpp"
@@ -55,8 +56,7 @@ struct StepExpectation {
   std::uint64_t step = 0;
   double t = 0.0;             ///< [s] previous t + dt (t_start for step 0)
   double dt_previous = 0.0;   ///< [s] previous dt (dt_coupling for step 0), for same_time
-  bool nan_gauge = false;     ///< NaN allowed in eta_gauge (absorption on)
-  bool nan_two_way = false;   ///< NaN allowed in eta_two_way (two_way present)
+  bool nan_two_way = false;   ///< NaN allowed in eta_two_way (two_way present); always in eta_gauge
 };
 
 /// The step rules of PROTOCOL.md §8, in the order the text gives; throws ProtocolError

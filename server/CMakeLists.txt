@@ -16,6 +16,7 @@ add_library(wb_server STATIC
   cli_input.cpp
 )
 target_include_directories(wb_server PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(wb_server PUBLIC WAVEBROKER_VERSION="${PROJECT_VERSION}")  # kBrokerName
 target_link_libraries(wb_server PUBLIC
   wb_protocol wb_wave_sources wb_common
   Boost::boost spdlog::spdlog ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES} Threads::Threads)

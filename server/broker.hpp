@@ -21,7 +21,7 @@
 namespace wavebroker::server {
 
 /// The broker's name and version, as welcome.broker and status say it.
-inline constexpr const char* kBrokerName = "wavebroker 0.2.0";
+inline constexpr const char* kBrokerName = "wavebroker " WAVEBROKER_VERSION;
 
 struct BrokerOptions {
   std::string bind = "127.0.0.1";

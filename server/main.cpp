@@ -5,6 +5,7 @@
 //   wavebroker ctl status|swap|shutdown ...   control a running broker
 // Only wiring: command line -> library calls.
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -64,6 +65,8 @@ int serve(server::BrokerOptions opt, const std::string& source_text, const std::
   return 0;
 }
 
+constexpr double kMaxSampleRows = 1e7;  // rows of `sample` (--t); --x takes at most 100000
+
 struct SampleArgs {
   std::string spec, t = "0:10:0.1", z, x = "0";
   double depth = 0.0, g = 9.81;
@@ -80,8 +83,12 @@ int sample(const SampleArgs& a) {
   }
   auto source = waves::make_source(spec, depth, a.g, "--spec");
   const auto t = numbers(a.t, ':', "--t");
-  if (t.size() != 3 || !(t[2] > 0.0) || t[1] < t[0]) {
-    throw InputError("--t: expected T0:T1:DT with T1 >= T0 and DT > 0, got " + excerpt(a.t));
+  if (t.size() != 3 || !std::isfinite(t[0] + t[1] + t[2]) || !(t[2] > 0.0) || t[1] < t[0]) {
+    throw InputError("--t: expected T0:T1:DT, finite, with T1 >= T0 and DT > 0, got " + excerpt(a.t));
+  }
+  if ((t[1] - t[0]) / t[2] > kMaxSampleRows) {
+    throw InputError("--t: " + excerpt(a.t) + " gives more than " +
+                     std::to_string(static_cast<long>(kMaxSampleRows)) + " rows (a larger DT or a shorter span)");
   }
   waves::SampleGrid grid{numbers(a.x, ',', "--x"), t[0], t[1], t[2],
                          a.z.empty() ? std::vector<double>{} : numbers(a.z, ',', "--z")};
@@ -179,7 +186,9 @@ CtlCommands add_ctl_commands(CLI::App& app, CtlArgs& ca) {
   auto common = [&ca](CLI::App* c) {
     c->add_option("--host", ca.host, "broker address")->capture_default_str();
     c->add_option("--port", ca.port, "broker port")->capture_default_str();
-    c->add_option("--timeout", ca.timeout, "seconds to wait for the answer")->capture_default_str();
+    c->add_option("--timeout", ca.timeout, "seconds to wait for the answer")
+        ->check(wavebroker::cli::in_range(0.001, 3600.0))
+        ->capture_default_str();
   };
   CtlCommands c;
   c.status = ctl->add_subcommand("status", "list the open sessions, or one with --session");
@@ -189,7 +198,8 @@ CtlCommands add_ctl_commands(CLI::App& app, CtlArgs& ca) {
   common(c.swap);
   c.swap->add_option("--session", ca.session, "session id (see ctl status)")->required();
   c.swap->add_option("--spec", ca.spec, "new wave-source spec: JSON text or a file (FILE.json or @FILE.json)")->required();
-  c.swap->add_option("--fade-time", ca.fade_time, "cross-fade seconds in [0, 3600] (default: one period)");
+  c.swap->add_option("--fade-time", ca.fade_time, "cross-fade seconds in [0, 3600] (default: one period)")
+      ->check(wavebroker::cli::in_range(0.0, 3600.0));
   c.shutdown = ctl->add_subcommand("shutdown", "stop the broker (every session gets bye)");
   common(c.shutdown);
   return c;

@@ -134,9 +134,9 @@ nlohmann::json plan_sph(const PlanWave& w, const PlanStructure& st, double per, 
           {"gauges_x", {x_in + gauge_offset, x_out - gauge_offset}},
           {"why", fmt::format("dp = min(H, smallest structure dimension) / {} (accuracy \"{}\"), on the "
                               "depth's lattice; inlet 0.75 L before the structure, outlet 1 L behind "
-                              "it{}; {} buffer layers; WG_in/WG_out {} dp inside them, at least 0.4 d",
+                              "it{}; {} buffer layers; WG_in/WG_out {} dp inside them (at least {} dp and 0.4 d)",
                               static_cast<int>(per), accuracy, st.floating ? " + 1 L of drift" : "",
-                              kLayers, kGaugeDp)}};
+                              kLayers, gauge_dp, kGaugeDp)}};
 }
 
 // The FNPF far field: generation 2 L ending 1 L before the inlet, absorption 3 L from 2 L after
@@ -156,8 +156,8 @@ nlohmann::json plan_accuracy(const PlanWave& w, double per, const std::string& a
   const bool promised = per <= 10.0 && w.k * w.d >= kPromisedKdMin &&
                         w.H / waves::highest_wave(w.L, w.d) <= kPromisedSteepMax;
   const char* why = promised ? "the incident wave at the SPH gauges: K_D (its height over the "
-                               "target's) and the RMS eta error over H, where running proposals "
-                               "bore them out; a structure's motions are not promised"
+                               "target's) and the RMS eta error over H, in the range where run "
+                               "proposals met them; a structure's motions are not promised"
                     : per > 10.0 ? "not measured at this level: nothing promised"
                     : w.k * w.d < kPromisedKdMin
                         ? "nothing promised below kd = 1.2: the incident wave loses height across "
@@ -192,7 +192,7 @@ nlohmann::json plan_estimate(const JsonFields& f, const PlanWave& w, const PlanS
           {"duration", duration},
           {"wall_s", s_per_s * duration},
           {"throughput", throughput},
-          {"from", "the throughput (default: 2 threads of the project's 2-core machine; give your "
+          {"from", "the throughput (default: 2 threads of a 2-core workstation; give your "
                    "machine's as \"throughput\") and 1.07 x the CFL step count"}};
 }
 

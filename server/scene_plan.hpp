@@ -2,8 +2,8 @@
 // `wavebroker plan --spec scene.json`: from the wave, the structure and an accuracy level, a
 // proposal for the coupled run (the SPH domain and its resolution, buffers, gauges, the wave
 // theory, the FNPF grid, the coupling step) and what it will cost. "Model no more than a scene
-// needs": the cheapest choice the project's runs found good enough, with the reason for each
-// choice in the output.
+// needs": the cheapest choice that the runs behind docs/decisions.md (PL-1 to PL-9) found good
+// enough, with the reason for each choice in the output.
 //
 // Rules (the figures behind each decision are in docs/decisions.md):
 //   theory     the cheapest of airy, stokes2, stokes3, stokes5, streamfunction that
@@ -23,8 +23,8 @@
 //              ("extracts_energy"), as the paper advises
 //   accuracy   "screening" and "paper" promise K_D within 0.90-1.10 and an RMS eta error of at
 //              most 0.06 H for the incident wave at the SPH gauges where kd >= 1.2 and H/H_max <=
-//              0.45, the range where running proposals bore it out; elsewhere, and at "fine",
-//              nothing
+//              0.45, the range where run proposals met it (docs/results/plan_check.md);
+//              elsewhere, and at "fine", nothing
 //   estimate   particles: fluid + bed (4 layers) + buffers (2 x 8 columns) + structure cells;
 //              steps per simulated second 1.07 / (0.2 h / c0), c0 = 20 sqrt(g d), h = 2 dp (the
 //              factor: the variable step's mean against the CFL estimate); throughput the
@@ -45,7 +45,7 @@
 
 namespace wavebroker::server {
 
-/// [particle-steps/s] the default throughput: 2 threads of the project's 2-core machine.
+/// [particle-steps/s] the default throughput: 2 threads of a 2-core workstation (decisions.md PL-8).
 inline constexpr double kDefaultThroughput = 1.5e6;
 
 /// The proposal (see the header for its keys). Throws InputError naming the key for bad input.

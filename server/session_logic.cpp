@@ -177,7 +177,7 @@ void SessionLogic::advance_source(double t) {
 
 Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   const protocol::StepRequest req = protocol::decode_step_request(payload);
-  protocol::check_step(req, {next_step_, t_next_, dt_last_, absorption_ != nullptr, two_way_ != nullptr},
+  protocol::check_step(req, {next_step_, t_next_, dt_last_, two_way_ != nullptr},
                        hello_.scene);
   const double t_end = req.t + req.dt;
   if (two_way_) two_way_->sample(req.t, req.eta_two_way);

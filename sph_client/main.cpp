@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/cli_checks.hpp"
+#include "common/input_error.hpp"
 #include "common/format.hpp"
 #include "common/json_argument.hpp"
 #include "common/log.hpp"
@@ -34,7 +35,8 @@ struct Args {
   wavebroker::client::StandInOptions stand_in;
 };
 
-void add_options(CLI::App& app, Args& a) {
+// The options; returns the stand-in's group (its options are owned by it, not by app).
+CLI::Option_group* add_options(CLI::App& app, Args& a) {
   using wavebroker::cli::positive;
   app.add_option("--case", a.case_path,
                  "SPH case file (JSON): runs it stand-alone, or coupled to the broker at --host "
@@ -70,6 +72,7 @@ void add_options(CLI::App& app, Args& a) {
       ->check(positive())->capture_default_str();
   g->add_option("--progress-every", a.stand_in.progress_every, "log progress every N steps (0: never)")
       ->capture_default_str();
+  return g;
 }
 
 int run_case_file(const Args& a) {
@@ -110,7 +113,6 @@ int run_case_file(const Args& a) {
 
 int run_stand_in(Args a) {
   using namespace wavebroker;
-  if (!a.out_dir.empty()) throw InputError("--out is for --case runs");
   if (a.dp >= a.depth) throw InputError("--dp must be smaller than --depth");
   if (!a.source_text.empty()) a.stand_in.source = json_argument(a.source_text, "--source");
   a.stand_in.scene = client::flume_scene(a.depth, a.dp, a.length, a.dt);
@@ -120,6 +122,21 @@ int run_stand_in(Args a) {
                          s.session_id, s.steps, s.t_end, s.wall_seconds, s.mean_rtt_us,
                          s.max_abs_eta_in, s.max_abs_u_in);
   return 0;
+}
+
+// Flags that only one mode reads are refused in the other, rather than ignored.
+void check_mode_flags(const CLI::App& app, const CLI::Option_group& stand_in, const Args& a) {
+  if (!a.case_path.empty()) {
+    for (const CLI::Option* o : stand_in.get_options()) {
+      if (o->count() == 0) continue;
+      throw wavebroker::InputError(o->get_name() + " is for the protocol stand-in (without --case); "
+                                   "a case run takes its scene from the case file");
+    }
+    return;
+  }
+  for (const char* name : {"--t-end", "--case-dp", "--out"}) {
+    if (app.count(name) > 0) throw wavebroker::InputError(std::string(name) + " is for --case runs");
+  }
 }
 
 }  // namespace
@@ -134,10 +151,11 @@ int main(int argc, char** argv) {
       "runs N coupling steps and says bye. The stand-in MEASURES NOTHING PHYSICAL: its gauge\n"
       "values echo the broker's targets."};
   Args a;
-  add_options(app, a);
+  const CLI::Option_group* stand_in = add_options(app, a);
   CLI11_PARSE(app, argc, argv);
   try {
     spdlog::set_level(parse_log_level(a.log_level));
+    check_mode_flags(app, *stand_in, a);
     sph::set_thread_count(a.threads);
     return a.case_path.empty() ? run_stand_in(a) : run_case_file(a);
   } catch (const std::exception& e) {

@@ -51,7 +51,8 @@ foreach(t test_e2e test_e2e_long)
     WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"
     SPH_CLIENT_EXE="$<TARGET_FILE:sph_client>"
     PYTHON3_EXE="${Python3_EXECUTABLE}"
-    PYTHON_CLIENT="${WAVEBROKER_ROOT}/examples/python_client.py")
+    PYTHON_CLIENT="${WAVEBROKER_ROOT}/examples/python_client.py"
+    WAVEBROKER_ROOT_DIR="${WAVEBROKER_ROOT}")
   add_dependencies(${t} wavebroker sph_client)
 endforeach()
 

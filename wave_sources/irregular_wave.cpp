@@ -19,8 +19,8 @@ namespace {
 constexpr double kNegligible = 40.0;
 
 /// Steps the first `active` components one level down (cP_i *= step_p_i, cQ_i *= step_q_i) and
-/// returns sum_i (cP_i + cQ_i). Two partial sums break the floating-add latency chain; this
-/// plain form measured faster than 4 sums or interleaved P/Q storage (store-bound loop).
+/// returns sum_i (cP_i + cQ_i). Two partial sums break the floating-add latency chain (the loop is
+/// store-bound: more sums or interleaved P/Q storage do not pay).
 double step_and_sum(double* cP, double* cQ, const double* step_p, const double* step_q,
                     std::size_t active) {
   double s0 = 0.0, s1 = 0.0;

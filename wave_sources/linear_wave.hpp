@@ -1,6 +1,5 @@
 #pragma once
-// Linear (Airy) regular wave, the placeholder source of the foundation: the wave-sources issue
-// adds Stokes, stream-function, irregular and replay sources behind the same interface.
+// Linear (Airy) regular wave.
 //
 //   eta = a r(t) cos(theta),                       theta = s k x - omega t + phi
 //   u   = s a r(t) omega cosh(k(z+d)) / sinh(kd) cos(theta)

@@ -49,11 +49,10 @@ void read_time(const JsonFields& root, const PhysicsPreset& preset, SolverConfig
   s.time_step.dt_min = non_negative_or(t, "dt_min", 0.0);
   s.time_step.dt_max = positive_or(t, "dt_max", std::numeric_limits<double>::infinity());
   s.verlet_euler_every = integer_or(t, "verlet_euler_every", 1, 1000000, s.verlet_euler_every);
-  try {
-    s.time_step.validate();
-  } catch (const InputError& e) {
-    t.fail("cfl", e.what());
-  }
+  if (!(s.time_step.cfl <= 1.0)) t.fail("cfl", "expected a CFL number in (0, 1]");
+  if (!std::isfinite(s.time_step.dt_min)) t.fail("dt_min", "expected a finite floor on dt [s]");
+  if (s.time_step.dt_min > s.time_step.dt_max) t.fail("dt_min", "expected dt_min <= dt_max");
+  s.time_step.validate();  // the checks above are all it makes
 }
 
 }  // namespace

@@ -261,8 +261,8 @@ RunSummary run_case(CaseSpec spec, const std::string& out_dir, const std::atomic
     throw;
   }
   outputs.finish(solver);
+  outputs.write_hdf5();  // before the bye, which fails if the broker has gone
   if (coupling) coupling->bye(sum.stopped_early ? "stopped" : "done");
-  outputs.write_hdf5();
   log_totals(spec, solver, coupling.get());
   sum.t_end = solver.time();
   sum.steps = solver.steps();

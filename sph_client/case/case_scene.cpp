@@ -18,7 +18,7 @@ constexpr std::size_t kMaxShapes = 10000, kMaxPoints = 100000, kMaxGauges = 1000
 void extent(const Shape2& s, Vec<2>& lo, Vec<2>& hi) {
   lo = s.lower;
   hi = s.upper;
-  if (s.kind != Shape2::Kind::polygon) return;
+  if (s.kind != Shape2::Kind::polygon) return;  // read_shape: at least 3 points
   lo = hi = s.points.front();
   for (const auto& p : s.points) {
     lo = lo.cwiseMin(p);
@@ -70,6 +70,7 @@ Shape2 read_shape(const nlohmann::json& j, const std::string& where, bool fluid)
     s.kind = Shape2::Kind::polygon;
     fluid ? f.only({"shape", "points", "velocity"}) : f.only({"shape", "points"});
     s.points = points(f, "points", kMaxPoints);
+    if (s.points.size() < 3) f.fail("points", "expected at least 3 points [[x, z], ...]");
   } else if (!fluid && kind == "tank") {
     s.kind = Shape2::Kind::tank;
     f.only({"shape", "lower", "upper", "layers"});
@@ -79,6 +80,7 @@ Shape2 read_shape(const nlohmann::json& j, const std::string& where, bool fluid)
     s.kind = Shape2::Kind::line;
     f.only({"shape", "points", "layers", "side"});
     s.points = points(f, "points", kMaxPoints);
+    if (s.points.size() < 2) f.fail("points", "expected at least 2 points [[x, z], ...]");
     s.left_side = choice<bool>(f, "side", false, {{"right", false}, {"left", true}});
   } else {
     f.fail("shape", "unknown shape \"" + kind + "\" (expected " +

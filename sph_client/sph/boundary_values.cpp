@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 
 namespace wavebroker::sph {
@@ -66,8 +67,8 @@ ZoneValuesSource::ZoneValuesSource(Function f) : f_(std::move(f)) {
 
 void ZoneValuesSource::set_levels(double t0, ZoneValues v0, double t1, ZoneValues v1) {
   require(std::isfinite(t0) && std::isfinite(t1) && t1 > t0,
-          "open_boundary.levels: expected t0 < t1, got t0 = " + std::to_string(t0) +
-              " s, t1 = " + std::to_string(t1) + " s");
+          "open_boundary.levels: expected t0 < t1, got t0 = " + number_text(t0) +
+              " s, t1 = " + number_text(t1) + " s");
   validate_values(v0, "open_boundary.levels.v0");
   validate_values(v1, "open_boundary.levels.v1");
   require(v0.u.z == v1.u.z, "open_boundary.levels: expected the same z levels at t0 and t1");

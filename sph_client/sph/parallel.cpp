@@ -38,6 +38,9 @@ void wait_changed(const std::atomic<T>& v, T old) {
   while (v.load(std::memory_order_acquire) == old) v.wait(old, std::memory_order_acquire);
 }
 
+// A throw inside a region ends the program (noexcept), rather than leaving members at a barrier.
+void call(const std::function<void(const TeamMember&)>& body, const TeamMember& m) noexcept { body(m); }
+
 }  // namespace
 
 void TeamMember::barrier() const {
@@ -71,7 +74,7 @@ void ThreadTeam::work(int rank) {
     wait_changed(generation_, seen);
     seen = generation_.load(std::memory_order_acquire);
     if (stop_) return;
-    (*body_)(TeamMember(*this, rank, size_));  // the loops do not throw (asserts only)
+    call(*body_, TeamMember(*this, rank, size_));
     if (running_.fetch_sub(1, std::memory_order_acq_rel) == 1) running_.notify_one();
   }
 }
@@ -85,7 +88,7 @@ void ThreadTeam::run(const std::function<void(const TeamMember&)>& body) {
   running_.store(size_ - 1, std::memory_order_relaxed);
   generation_.fetch_add(1, std::memory_order_acq_rel);
   generation_.notify_all();
-  body(TeamMember(*this, 0, size_));
+  call(body, TeamMember(*this, 0, size_));
   for (int r = running_.load(std::memory_order_acquire); r != 0;
        r = running_.load(std::memory_order_acquire)) {
     wait_changed(running_, r);

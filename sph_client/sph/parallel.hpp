@@ -4,9 +4,8 @@
 //
 // Why not OpenMP: a step meets at about a dozen barriers, and an OpenMP team spins at each one
 // (libgomp's default spin count). With another busy process on the cores, the spinning thread
-// holds the core that the thread it waits for needs, and 2 threads ran many times slower than 1
-// (docs/decisions.md). These members wait on futexes after a short spin (std::atomic::wait,
-// std::barrier), so a waiting thread gives its core back.
+// holds the core that the thread it waits for needs (docs/decisions.md P-4). These members wait
+// on futexes after a short spin (std::atomic::wait), so a waiting thread gives its core back.
 //
 // Call order:
 //
@@ -104,7 +103,8 @@ class ThreadTeam {
   int size() const { return size_; }
   /// body(member) on every member, the caller as rank 0, or on the caller alone as a team of one
   /// when the governor says the team does not pay; returns when every member has returned. One
-  /// region at a time (not reentrant).
+  /// region at a time (not reentrant). The body must not throw: a region cannot be left half done
+  /// (the others would wait at its barriers), so a throw from a team's body ends the program.
   void run(const std::function<void(const TeamMember&)>& body);
   /// run(), timed for the governor: for the one region that recurs and dominates (the pair loop).
   void run_timed(const std::function<void(const TeamMember&)>& body);

@@ -46,7 +46,7 @@
 // compute_rates reads P.p, so p must be updated on that state first. Both integrators evaluate
 // the rates on the Solver's own Particles object (they step it in place) and never read P.p, so
 // the functor writes p into its own (non-const) member when the state it is given is that
-// object: no copy at all. For any other state (not used today) it copies the state into a
+// object: no copy at all. For any other state it copies the state into a
 // scratch Particles once per evaluation and works on the copy.
 
 #include <cstddef>

@@ -5,24 +5,25 @@
 #include <cmath>
 #include <string>
 
+#include "common/format.hpp"
 #include "common/input_error.hpp"
 
 namespace wavebroker::sph {
 
 void TimeStepCriteria::validate() const {
   if (!(cfl > 0.0 && cfl <= 1.0)) {
-    throw InputError("time step: cfl = " + std::to_string(cfl) + ", expected 0 < cfl <= 1");
+    throw InputError("time step: cfl = " + number_text(cfl) + ", expected 0 < cfl <= 1");
   }
   if (!(dt_min >= 0.0) || std::isinf(dt_min)) {
-    throw InputError("time step: dt_min = " + std::to_string(dt_min) +
+    throw InputError("time step: dt_min = " + number_text(dt_min) +
                      " s, expected a finite value >= 0");
   }
   if (!(dt_max > 0.0)) {
-    throw InputError("time step: dt_max = " + std::to_string(dt_max) + " s, expected > 0");
+    throw InputError("time step: dt_max = " + number_text(dt_max) + " s, expected > 0");
   }
   if (dt_min > dt_max) {
-    throw InputError("time step: dt_min = " + std::to_string(dt_min) + " s exceeds dt_max = " +
-                     std::to_string(dt_max) + " s");
+    throw InputError("time step: dt_min = " + number_text(dt_min) + " s exceeds dt_max = " +
+                     number_text(dt_max) + " s");
   }
 }
 

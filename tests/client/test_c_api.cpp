@@ -118,6 +118,17 @@ TEST(CApi, FailuresAreCodesAndTextsNotExceptions) {
   bad.s.depth = -1.0;
   EXPECT_EQ(wb_connect("127.0.0.1", broker.port(), 2.0, "x", &bad.s, nullptr), nullptr);
   EXPECT_THAT(wb_last_error(), HasSubstr("bad_scene"));
+  // A count without its array, and a timeout that is not a number of seconds, are refused here.
+  FlumeScene no_array;
+  no_array.s.gauges_x = nullptr;
+  EXPECT_EQ(wb_connect("127.0.0.1", broker.port(), 2.0, "x", &no_array.s, nullptr), nullptr);
+  EXPECT_THAT(wb_last_error(), HasSubstr("scene.gauges_x is NULL"));
+  FlumeScene no_levels;  // (its own object: a FlumeScene's scene points into its vectors)
+  no_levels.s.inlet.z = nullptr;
+  EXPECT_EQ(wb_connect("127.0.0.1", broker.port(), 2.0, "x", &no_levels.s, nullptr), nullptr);
+  EXPECT_THAT(wb_last_error(), HasSubstr("scene.inlet.z is NULL"));
+  EXPECT_EQ(wb_connect("127.0.0.1", broker.port(), INFINITY, "x", &f.s, nullptr), nullptr);
+  EXPECT_THAT(wb_last_error(), HasSubstr("timeout inf s: expected (0, 86400] s"));
 
   wb_client* c = wb_connect("127.0.0.1", broker.port(), 2.0, "x", &f.s, nullptr);
   ASSERT_NE(c, nullptr) << wb_last_error();

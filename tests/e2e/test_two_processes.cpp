@@ -105,6 +105,22 @@ TEST_F(TwoProcesses, CommandLineRoughEdgesAreMended) {
                          "--depth", "0.4"}, out, true), 1);
   EXPECT_EQ(slurp(out).find(".000000"), std::string::npos) << slurp(out);
   EXPECT_NE(slurp(out).find("200060004"), std::string::npos) << slurp(out);
+  // A sample span that is not finite, or that would print without end, is refused.
+  const std::string airy = R"({"kind":"airy","H":0.1,"T":1.2})";
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", airy, "--depth", "0.4", "--t", "0:inf:0.1"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("--t: expected T0:T1:DT, finite"), std::string::npos) << slurp(out);
+  EXPECT_EQ(run_to_file({WAVEBROKER_EXE, "sample", "--spec", airy, "--depth", "0.4", "--t", "0:1e9:1e-3"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("gives more than 10000000 rows"), std::string::npos) << slurp(out);
+  EXPECT_NE(run_to_file({WAVEBROKER_EXE, "ctl", "status", "--timeout", "0"}, out, true), 0);
+  EXPECT_NE(slurp(out).find("--timeout: expected a number in [0.001, 3600], got 0"), std::string::npos) << slurp(out);
+  EXPECT_NE(run_to_file({WAVEBROKER_EXE, "ctl", "swap", "--session", "1", "--spec", airy, "--fade-time", "-1"}, out, true), 0);
+  EXPECT_NE(slurp(out).find("--fade-time: expected a number in [0, 3600], got -1"), std::string::npos) << slurp(out);
+  // A flag of one mode is refused in the other rather than ignored.
+  const std::string case_path = WAVEBROKER_ROOT_DIR "/examples/dambreak_2d/case.json";
+  EXPECT_EQ(run_to_file({SPH_CLIENT_EXE, "--case", case_path, "--out", (dir / "db").string(), "--steps", "5"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("--steps is for the protocol stand-in (without --case)"), std::string::npos) << slurp(out);
+  EXPECT_EQ(run_to_file({SPH_CLIENT_EXE, "--t-end", "1"}, out, true), 1);
+  EXPECT_NE(slurp(out).find("--t-end is for --case runs"), std::string::npos) << slurp(out);
 }
 
 TEST_F(TwoProcesses, SampleSaysWhatTheFnpfModelDid) {

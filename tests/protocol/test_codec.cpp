@@ -124,6 +124,10 @@ TEST(Codec, ControlErrorByeRoundTrip) {
   const ErrorMessage de = decode_error(encode(e));
   EXPECT_EQ(de.code, ErrorCode::step_out_of_order);
   EXPECT_EQ(de.message, e.message);
+  // Code 0 is no error: an error frame that carries it is malformed.
+  const std::string zero = R"({"code":0,"message":"fine"})";
+  const Bytes zero_payload(zero.begin(), zero.end());
+  EXPECT_THAT(error_of([&] { decode_error(zero_payload); }).what(), HasSubstr("error.code: expected 1-65535"));
   EXPECT_EQ(decode_bye(encode(Bye{"done"})).reason, "done");
   EXPECT_EQ(decode_bye({}).reason, "");
 }

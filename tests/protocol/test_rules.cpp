@@ -61,10 +61,11 @@ TEST(Rules, ChecksComeInTheOrderOfTheText) {
   EXPECT_THAT(error_of({0, 0.5, 0.0, {nan}, {}}, {0, 0.0, 0.01}).what(), HasSubstr("dt = 0 s"));
   EXPECT_THAT(error_of({0, 0.5, 0.01, {nan}, {}}, {0, 0.0, 0.01}).what(), HasSubstr("t = 0.5 s, expected 0 s"));
   EXPECT_EQ(error_of({0, 0.0, 0.01, {nan}, {}}, {0, 0.0, 0.01}).code(), ErrorCode::wrong_length);
-  EXPECT_EQ(error_of({0, 0.0, 0.01, {nan, 0.0}, {}}, {0, 0.0, 0.01}).code(), ErrorCode::non_finite);
-  // NaN only where the session allows it; infinity never.
-  EXPECT_NO_THROW(check_step({0, 0.0, 0.01, {nan, 0.0}, {}}, {0, 0.0, 0.01, true, false}, two_gauges()));
-  const auto inf = error_of({0, 0.0, 0.01, {0.0, -INFINITY}, {}}, {0, 0.0, 0.01, true, false});
+  EXPECT_EQ(error_of({0, 0.0, 0.01, {INFINITY, 0.0}, {}}, {0, 0.0, 0.01}).code(), ErrorCode::non_finite);
+  // NaN marks a missing reading in eta_gauge ([A4]), in eta_two_way only with two_way ([W3]);
+  // infinity never.
+  EXPECT_NO_THROW(check_step({0, 0.0, 0.01, {nan, 0.0}, {}}, {0, 0.0, 0.01}, two_gauges()));
+  const auto inf = error_of({0, 0.0, 0.01, {0.0, -INFINITY}, {}}, {0, 0.0, 0.01});
   EXPECT_EQ(inf.code(), ErrorCode::non_finite);
   EXPECT_THAT(inf.what(), HasSubstr("step_request.eta_gauge[1] is -inf (NaN marks a missing reading"));
 }

@@ -108,7 +108,7 @@ class BrokerBadInput : public ::testing::Test {
     EXPECT_EQ(good.next_step(), 20u);
     good.bye();
   }
-  protocol::Bytes hello_frame() { return protocol::frame(hello(plain_flume())); }  // NaN: non_finite
+  protocol::Bytes hello_frame() { return protocol::frame(hello(plain_flume())); }
 };
 
 TEST_F(BrokerBadInput, WrongMagic) {
@@ -176,7 +176,7 @@ TEST_F(BrokerBadInput, StepsOutOfOrderAndNaN) {
     RawSocket s(broker.port());
     s.send(hello_frame());
     ASSERT_EQ(s.receive()->first.type, MessageType::welcome);
-    s.send(protocol::frame(protocol::StepRequest{0, 0.0, 0.01, {0.0, std::nan("")}, {}}));
+    s.send(protocol::frame(protocol::StepRequest{0, 0.0, 0.01, {0.0, INFINITY}, {}}));
     expect_error_then_close(s, ErrorCode::non_finite);
   }
   {
@@ -360,10 +360,10 @@ TEST(BrokerRecord, BadSessionsLoseNoRecordOfTheirOwnOrOthers) {
   for (int k = 0; k < 50; ++k) good.step(g);
   {
     client::CouplingClient bad(co);
-    bad.connect(plain_flume(), airy());  // without absorption NaN is not a reading
+    bad.connect(plain_flume(), airy());
     for (int k = 0; k < 10; ++k) bad.step(g);
-    std::vector<double> nan = {0.0, std::nan("")};
-    EXPECT_THROW(bad.step(nan), client::CouplingError);
+    std::vector<double> inf = {0.0, INFINITY};  // non_finite: no reading is infinite
+    EXPECT_THROW(bad.step(inf), client::CouplingError);
   }
   for (int k = 0; k < 50; ++k) good.step(g);
   good.bye();

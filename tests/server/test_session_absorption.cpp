@@ -98,9 +98,9 @@ TEST(SessionAbsorption, AbsorptionFalseServesUAsTheSourceGivesIt) {
     EXPECT_DOUBLE_EQ(r.values.u_in[0], reference.u(0.0, d.scene.inlet.z[0], r.values.t));
     EXPECT_DOUBLE_EQ(r.values.u_out[2], reference.u(2.4, d.scene.outlet.z[2], r.values.t));
   }
-  // A NaN reading is a protocol error without absorption.
-  auto req = d.request({kNaN, 0.0});
-  EXPECT_THAT(error_of(feed(d.logic, req), ErrorCode::non_finite), HasSubstr("eta_gauge[0]"));
+  // A NaN reading (a dry gauge) is accepted without absorption too ([A4]) and changes nothing.
+  const auto r = d.step_with({kNaN, kNaN});
+  EXPECT_DOUBLE_EQ(r.values.u_in[0], reference.u(0.0, d.scene.inlet.z[0], r.values.t));
 }
 
 TEST(SessionAbsorption, CorrectsUByEqs15And16AndSetsTheFlag) {

@@ -136,10 +136,13 @@ TEST_F(SessionLogicTest, NonPositiveDtIsRejected) {
   expect_error(feed(logic, req), ErrorCode::step_out_of_order, "dt");
 }
 
-TEST_F(SessionLogicTest, NaNGaugeIsRejected) {
+TEST_F(SessionLogicTest, NaNGaugeIsAMissingReadingInfinityIsRejected) {
   start();
   auto req = request(0);
-  req.eta_gauge[1] = std::numeric_limits<double>::quiet_NaN();
+  req.eta_gauge[1] = std::numeric_limits<double>::quiet_NaN();  // [A4]: the gauge found no water
+  EXPECT_EQ(only_frame(feed(logic, req)).type, MessageType::step_reply);
+  req = request(1);
+  req.eta_gauge[1] = std::numeric_limits<double>::infinity();
   expect_error(feed(logic, req), ErrorCode::non_finite, "eta_gauge[1]");
 }
 

@@ -329,6 +329,56 @@ TEST(CaseFile, WavemakerDampingAndTwoWayKeysReadAndTheirMistakesNameTheKey) {
   j["coupling"]["two_way"]["x_begin"] = 0.0;  // on the threshold the gauge reads low
   EXPECT_NE(error_of(j).find("case.coupling.two_way.x_end: expected inlet_x + 4 dp"), std::string::npos)
       << error_of(j);
+  j["coupling"]["two_way"].erase("x_begin");
+  j["coupling"]["two_way"]["spacing"] = 1e-6;  // a million positions: one per half particle at most
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.spacing: expected 0.5 dp to half"), std::string::npos)
+      << error_of(j);
+  j["coupling"]["two_way"]["spacing"] = 0.5;  // fewer than 3 positions over 0.68 m
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.spacing"), std::string::npos) << error_of(j);
+  j["coupling"]["two_way"]["spacing"] = 0.05;
+  j["coupling"]["two_way"]["mask"] = {2.0, 3.0};  // beyond the sampled stretch: hides nothing
+  EXPECT_NE(error_of(j).find("case.coupling.two_way.mask: expected a mask that overlaps"), std::string::npos)
+      << error_of(j);
+}
+
+// The coupling block's positions are refused under their own keys; a gauge within 4 dp (2 h) of a
+// threshold, whose kernel would reach into the buffer, is refused too.
+TEST(CaseFile, CouplingPositionsAreRefusedUnderTheirOwnKeys) {
+  nlohmann::json j = minimal();
+  j["coupling"] = nlohmann::json::parse(R"({"depth": 0.4, "inlet_x": 0.0, "outlet_x": 1.0, "dt": 0.01})");
+  j["coupling"]["z_bed"] = "low";
+  EXPECT_NE(error_of(j).find("case.coupling.z_bed"), std::string::npos) << error_of(j);
+  j["coupling"]["z_bed"] = 0.0;
+  j["coupling"]["outlet_x"] = -1.0;
+  EXPECT_NE(error_of(j).find("case.coupling.outlet_x: expected a finite position above inlet_x"),
+            std::string::npos)
+      << error_of(j);
+  j["coupling"]["outlet_x"] = 1.0;
+  j["coupling"]["gauges_x"] = {0.5, 0.95};  // 0.05 m = 2.5 dp from the outlet
+  EXPECT_NE(error_of(j).find("case.coupling.gauges_x: expected positions in inlet_x + 4 dp .. outlet_x - 4 dp"),
+            std::string::npos)
+      << error_of(j);
+  j["coupling"]["gauges_x"] = {0.08, 0.92};  // exactly 4 dp: accepted
+  EXPECT_NO_THROW(read_case(j));
+}
+
+// Time-step bounds are refused under the key that is wrong; polygons need 3 points (checked
+// before anything reads them).
+TEST(CaseFile, TimeBoundsAndShortPolygonsAreRefusedUnderTheirOwnKeys) {
+  nlohmann::json j = minimal();
+  j["time"]["dt_min"] = 0.01;
+  j["time"]["dt_max"] = 0.001;
+  EXPECT_NE(error_of(j).find("case.time.dt_min: expected dt_min <= dt_max"), std::string::npos)
+      << error_of(j);
+  j = minimal();
+  j["time"]["cfl"] = 2.0;
+  EXPECT_NE(error_of(j).find("case.time.cfl: expected a CFL number in (0, 1]"), std::string::npos)
+      << error_of(j);
+  j = minimal();
+  j["geometry"]["fluid"].push_back({{"shape", "polygon"}, {"points", nlohmann::json::array()}});
+  EXPECT_NE(error_of(j).find("case.geometry.fluid[1].points: expected at least 3 points"),
+            std::string::npos)
+      << error_of(j);
 }
 
 // WG_in / WG_out: max(8 dp, 0.4 d) from the thresholds by default (the paper's 8 dp, and 0.4 d,

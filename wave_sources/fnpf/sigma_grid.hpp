@@ -7,9 +7,8 @@
 //
 // The flume ends are reflective walls, taken as symmetry planes: x-stencils are centred
 // everywhere, with the values beyond an end mirrored (fd_stencil.hpp), which gives u = phi_x = 0
-// and eta_x = 0 there and keeps the design order up to the wall. (Replacing the Laplace equation
-// by u = 0 with one-sided stencils in the end columns, tried first, made GMRES take 2-3 times the
-// iterations and the 4th-order model unstable at the wall.) The bed is mirrored too, so a slope
+// and eta_x = 0 there and keeps the design order up to the wall (one-sided stencils with u = 0
+// cost GMRES iterations and stability: docs/decisions.md FN-1). The bed is mirrored too, so a slope
 // that reaches a wall is flat at the wall. The still-water depth and its derivatives are taken at
 // the nodes by the grid's own stencils.
 
