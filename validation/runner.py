@@ -36,6 +36,7 @@ class Done:
     wall: float          # [s] the client's wall time
     max_rss_mib: float   # peak resident memory of the client [MiB]
     threads: int
+    commit: str = ""     # the commit the run was made at (paths.commit() at its start)
 
     @classmethod
     def read(cls, run_dir) -> "Done | None":
@@ -43,7 +44,8 @@ class Done:
         if not p.exists():
             return None
         d = json.loads(p.read_text())
-        return cls(d["rc"], d["wall"], d.get("max_rss_mib", float("nan")), d.get("threads", 1))
+        return cls(d["rc"], d["wall"], d.get("max_rss_mib", float("nan")), d.get("threads", 1),
+                   d.get("commit", ""))
 
 
 def _wait(proc: subprocess.Popen) -> tuple[int, float]:

@@ -54,12 +54,21 @@ def header(ctx: Context) -> list[str]:
     lines = [f"# {s.title}", "",
              f"Regenerate: `{cmd}` (runs kept in `{_rel(ctx.runs)}`; {s.extra.get('estimate', 'time not estimated')}). "
              f"Made at commit {paths.commit()}. Scenario: `{_rel(s.path)}`."]
+    made = run_commits(ctx)
+    if made and made != [paths.commit()]:
+        lines[-1] += f" Its runs were made at commit {', '.join(made)}."
     if s.extra.get("claim"):
         lines += ["", f"Backs: {s.extra['claim']}."]
     if ctx.quick:
         lines += ["", "**Quick run**: every scenario shortened (coarser dp, fewer periods) to check that "
                       "the runs and this page work end to end. These are not the claim's figures."]
     return lines + [""]
+
+
+def run_commits(ctx: Context) -> list[str]:
+    """The commits the scenario's finished runs were made at, sorted, each once."""
+    done = [ctx.done(r.name) for r in ctx.scenario.runs]
+    return sorted({d.commit for d in done if d is not None and d.commit})
 
 
 def _rel(p: Path) -> str:
