@@ -2,7 +2,7 @@
 # The main job: set up and build, start wavebroker on port 50007, run the SPH client on the
 # default scene against it, stop the broker, and judge the run: the paper's empty flume
 # (examples/flume_2d: d = 0.4 m, the broker's Stokes-5 wave H = 0.1 m, T = 1.2 s, a 4 m SPH domain
-# between an inlet and an outlet with active absorption), dp = 0.02 m, 10 periods (12 s; about 5
+# between an inlet and an outlet with active absorption), dp = 0.02 m, 10 periods (12 s; about 4
 # minutes on 2 cores). Leaves run/flume/ (gauges.csv, diagnostics.csv, run.h5, client.log,
 # particles.pvd for ParaView; the report's PNGs and verdict.txt) and run/broker.h5, broker.log.
 # Environment: WAVEBROKER_PORT (default 50007), DP (default 0.02), PERIODS (default 10).
