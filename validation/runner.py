@@ -36,7 +36,7 @@ class Done:
     wall: float          # [s] the client's wall time
     max_rss_mib: float   # peak resident memory of the client [MiB]
     threads: int
-    commit: str = ""     # the commit the run was made at (paths.commit() at its start)
+    commit: str = ""     # the commit the run was made at (paths.commit() when it ended)
 
     @classmethod
     def read(cls, run_dir) -> "Done | None":
