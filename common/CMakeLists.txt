@@ -3,6 +3,7 @@ add_library(wb_common STATIC
   json_fields.cpp
   format.cpp
   json_argument.cpp
+  file_access.cpp
 )
 target_include_directories(wb_common PUBLIC ${WAVEBROKER_ROOT})
 target_link_libraries(wb_common PUBLIC nlohmann_json::nlohmann_json)

@@ -121,18 +121,19 @@ std::uint16_t version_from(const JsonFields& f) {
 // The keys each control command takes (PROTOCOL.md §5.3), and their types.
 void check_control(const JsonFields& f, const std::string& command) {
   if (command == "status") {
-    f.only({"command", "session"});
+    f.only({"command", "session", "auth"});
   } else if (command == "swap_source") {
-    f.only({"command", "session", "source", "fade_time"});
+    f.only({"command", "session", "source", "fade_time", "auth"});
     f.object("source");
     if (f.has("fade_time")) f.number("fade_time");
   } else if (command == "shutdown") {
-    f.only({"command"});
+    f.only({"command", "auth"});
   } else {
     f.fail("command", "unknown command " + excerpt(command) +
                           " (expected \"status\", \"swap_source\" or \"shutdown\")");
   }
   if (f.has("session")) f.unsigned_integer("session");
+  if (f.has("auth")) bounded_string(f, "auth", kMaxAuth);
 }
 
 // The first `max_bytes` bytes of `s`, not cutting a UTF-8 sequence.

@@ -25,6 +25,7 @@ std::string_view error_name(ErrorCode code) {
     case ErrorCode::shutting_down: return "shutting_down";
     case ErrorCode::internal: return "internal";
     case ErrorCode::busy: return "busy";
+    case ErrorCode::unauthorized: return "unauthorized";
   }
   return "unknown";
 }

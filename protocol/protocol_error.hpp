@@ -27,6 +27,7 @@ enum class ErrorCode : std::uint16_t {
   shutting_down = 15,       ///< broker is stopping
   internal = 16,            ///< broker-side failure (bug or I/O)
   busy = 17,                ///< the broker already serves its maximum number of sessions
+  unauthorized = 18,        ///< a control that needs the broker's secret came without it
 };
 
 /// Stable lower-case name of a code ("bad_magic"); "unknown" for values not in the enum.

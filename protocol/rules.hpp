@@ -36,6 +36,7 @@ inline constexpr std::size_t kMaxSceneValues = 40000;    ///< n_in + n_out + n_g
 inline constexpr std::size_t kMaxTwoWay = 65536;         ///< n_two_way
 inline constexpr std::size_t kMaxClientName = 256;       ///< bytes of UTF-8
 inline constexpr std::size_t kMaxByeReason = 256;        ///< bytes of UTF-8
+inline constexpr std::size_t kMaxAuth = 256;             ///< bytes of a control's "auth" (the secret is 64)
 inline constexpr std::size_t kMaxDescription = 32768;    ///< bytes of the source's description
 inline constexpr std::size_t kMaxErrorMessage = 4096;    ///< bytes of an error frame's message
 inline constexpr std::size_t kMaxSessionsListed = 256;   ///< entries of a broker-wide status

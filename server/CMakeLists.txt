@@ -14,6 +14,7 @@ add_library(wb_server STATIC
   broker.cpp
   control_client.cpp
   cli_input.cpp
+  control_secret.cpp
 )
 target_include_directories(wb_server PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(wb_server PUBLIC WAVEBROKER_VERSION="${PROJECT_VERSION}")  # kBrokerName

@@ -43,15 +43,21 @@ Broker::Broker(asio::io_context& io, BrokerOptions options)
                      (ec == asio::error::address_in_use ? " (another broker running? try --port)" : ""));
   }
   port_ = acceptor_.local_endpoint().port();
-  if (!options_.record_path.empty()) recorder_ = std::make_unique<Recorder>(options_.record_path);
+  if (!options_.record_path.empty()) {
+    recorder_ = std::make_unique<Recorder>(options_.record_path, options_.record_max_bytes,
+                                           options_.session_record_max_bytes);
+  }
 }
 
 Broker::~Broker() {
+  // The worker first: nothing may still work on a session's request while the sessions end.
+  workers_.stop();
+  workers_.join();
   // Sessions still alive (io_context stopped early) end their records while the recorder exists;
   // otherwise handlers destroyed later with the io_context would reach a freed recorder.
   std::vector<std::shared_ptr<Session>> open;
-  for (auto& [id, weak] : sessions_) {
-    if (auto s = weak.lock()) open.push_back(std::move(s));
+  for (auto& [id, c] : sessions_) {
+    if (auto s = c.session.lock()) open.push_back(std::move(s));
   }
   for (auto& s : open) s->abort("broker destroyed");
   try {
@@ -87,7 +93,7 @@ void Broker::accept() {
       });
       return;
     }
-    if (sessions_.size() >= options_.max_sessions) {
+    if (count(Slot::pending) >= options_.max_pending) {
       refuse(std::move(socket));
       accept();
       return;
@@ -106,6 +112,11 @@ void Broker::accept() {
     cfg.recorder = recorder_.get();
     cfg.live_sessions = [this] { return sessions_.size(); };
     cfg.broker_control = [this](const nlohmann::json& body) { return control(body); };
+    cfg.claim_slot = [this, id](Slot kind) { return claim(id, kind); };
+    cfg.control_secret = options_.control_secret;
+    cfg.policy.files = {false, options_.data_dirs, options_.output_dir};
+    cfg.policy.max_catch_up = options_.max_catch_up;
+    cfg.defer_work = true;
     auto session = std::make_shared<Session>(
         std::move(socket), std::make_unique<SessionLogic>(id, std::move(cfg)), options_.limits,
         [this](std::uint64_t closed_id) {
@@ -113,41 +124,78 @@ void Broker::accept() {
           if (stopping_ && sessions_.empty()) flush_timer_.cancel();  // nothing left to wait for
           logger("broker")->info("session {}: closed ({} still open)", closed_id, sessions_.size());
         },
-        [this] { shutdown("a client's shutdown command"); });
-    sessions_[id] = session;
+        [this] { shutdown("a client's shutdown command"); }, workers_.get_executor());
+    sessions_[id] = {session, Slot::pending};
     session->start();
     accept();
   });
 }
 
-nlohmann::json Broker::control(const nlohmann::json& body) {
+std::size_t Broker::count(Slot kind) const {
+  std::size_t n = 0;
+  for (const auto& [id, c] : sessions_) n += c.slot == kind ? 1 : 0;
+  return n;
+}
+
+bool Broker::claim(std::uint64_t id, Slot kind) {
+  const auto it = sessions_.find(id);
+  if (it == sessions_.end()) return false;
+  const std::size_t limit = kind == Slot::session ? options_.max_sessions
+                            : kind == Slot::control ? options_.max_control
+                                                    : options_.max_pending;
+  if (count(kind) >= limit) {
+    logger("broker")->warn("session {}: refused: all {} {} slots are taken (--max-{})", id, limit,
+                           kind == Slot::session ? "session" : "control",
+                           kind == Slot::session ? "sessions" : "control");
+    return false;
+  }
+  it->second.slot = kind;
+  return true;
+}
+
+// Authorized by the sender's SessionLogic (PROTOCOL.md §8.1) before it gets here.
+ControlJob Broker::control(const nlohmann::json& body) {
   const std::string command = body.value("command", "");
   if (body.contains("session")) {  // an unsigned integer: the decoder checked it
     const std::uint64_t target = body["session"].get<std::uint64_t>();
     const auto it = sessions_.find(target);
-    auto session = it == sessions_.end() ? nullptr : it->second.lock();
+    auto session = it == sessions_.end() ? nullptr : it->second.session.lock();
     if (!session) {
-      return {{"command", command}, {"ok", false},
-              {"error", "no open session " + std::to_string(target) + " (see status for the open ones)"}};
+      return {{{"command", command}, {"ok", false},
+               {"error", "no open session " + std::to_string(target) + " (see status for the open ones)"}}, {}};
     }
-    return session->control(body);
+    ControlJob job = session->control(body);
+    if (job.work) {  // the target may close while its new source is built
+      job.work = [work = std::move(job.work), weak = std::weak_ptr<Session>(session), command,
+                  target]() -> std::function<nlohmann::json()> {
+        auto make_reply = work();
+        return [make_reply, weak, command, target]() -> nlohmann::json {
+          const auto s = weak.lock();
+          if (s && !s->closed()) return make_reply();
+          return {{"command", command}, {"ok", false},
+                  {"error", "session " + std::to_string(target) + " closed meanwhile"}};
+        };
+      };
+    }
+    return job;
   }
   // Broker-wide status: the open sessions, one line each, the first kMaxSessionsListed by id.
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& [id, weak] : sessions_) {
+  for (const auto& [id, c] : sessions_) {
     if (list.size() == protocol::kMaxSessionsListed) break;
-    if (auto s = weak.lock()) list.push_back(s->summary());
+    if (auto s = c.session.lock()) list.push_back(s->summary());
   }
-  return {{"command", command}, {"ok", true},          {"broker", kBrokerName}, {"port", port_},
-          {"open_sessions", sessions_.size()}, {"sessions", list}};
+  return {{{"command", command}, {"ok", true},          {"broker", kBrokerName}, {"port", port_},
+           {"open_sessions", sessions_.size()}, {"sessions", list}}, {}};
 }
 
 void Broker::refuse(tcp::socket socket) {
-  logger("broker")->warn("refusing a connection: already serving {} sessions (--max-sessions)",
-                         sessions_.size());
+  logger("broker")->warn("refusing a connection: {} connections have not yet said what they are "
+                         "(--max-pending)", count(Slot::pending));
   const protocol::Bytes f = protocol::frame(protocol::ErrorMessage{
-      protocol::ErrorCode::busy, "the broker already serves " + std::to_string(sessions_.size()) +
-                                     " sessions (its --max-sessions); try again later"});
+      protocol::ErrorCode::busy, "the broker already holds " + std::to_string(count(Slot::pending)) +
+                                     " new connections that have sent nothing yet (its --max-pending); "
+                                     "try again later"});
   error_code ignored;
   asio::write(socket, asio::buffer(f), ignored);  // ~100 bytes to a fresh socket: never blocks
   socket.shutdown(tcp::socket::shutdown_both, ignored);
@@ -183,8 +231,8 @@ void Broker::shutdown(const char* why) {
   flush_timer_.cancel();
   // Copy first: a session's close callback erases it from sessions_.
   std::vector<std::shared_ptr<Session>> open;
-  for (auto& [id, weak] : sessions_) {
-    if (auto s = weak.lock()) open.push_back(std::move(s));
+  for (auto& [id, c] : sessions_) {
+    if (auto s = c.session.lock()) open.push_back(std::move(s));
   }
   for (auto& s : open) s->shutdown();
   flush_record();

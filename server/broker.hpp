@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <utility>  // before Asio: Boost 1.74 Asio uses std::exchange without including it
 
@@ -31,7 +32,15 @@ struct BrokerOptions {
   SessionLimits limits;
   nlohmann::json default_source = {{"kind", "stokes5"}, {"H", 0.1}, {"T", 1.2}, {"ramp_periods", 2}};
   double default_fade_time = 2.0;     ///< [s]
-  std::size_t max_sessions = 64;      ///< further connections get error "busy" and are closed
+  std::size_t max_sessions = 64;      ///< sessions (after hello); more get error "busy"
+  std::size_t max_control = 8;        ///< control connections (control before any hello)
+  std::size_t max_pending = 16;       ///< connections that have sent nothing yet
+  std::vector<std::string> data_dirs;  ///< where clients' replay files are read (none: refused)
+  std::string output_dir;              ///< where clients' record files are written (empty: refused)
+  double max_catch_up = 600.0;        ///< [s] of simulated time a source may step in one request
+  std::string control_secret;         ///< required "auth" of privileged controls (empty: none pass)
+  std::uint64_t record_max_bytes = std::uint64_t{64} << 30;          ///< whole record [bytes]
+  std::uint64_t session_record_max_bytes = std::uint64_t{16} << 30;  ///< one session's rows
   bool handle_signals = true;         ///< SIGINT/SIGTERM shut the broker down
   double check_window = 0.0;          ///< [s] accuracy-check window; 0: the source's period
   double check_h_over_dp = 2.0;       ///< checks compare errors with h = this x dp
@@ -50,7 +59,9 @@ class Broker {
 
  private:
   void accept();
-  nlohmann::json control(const nlohmann::json& body);
+  ControlJob control(const nlohmann::json& body);
+  bool claim(std::uint64_t id, Slot kind);
+  std::size_t count(Slot kind) const;
   void refuse(boost::asio::ip::tcp::socket socket);
   void arm_flush();
   void flush_record();
@@ -61,8 +72,13 @@ class Broker {
   boost::asio::signal_set signals_;
   boost::asio::steady_timer flush_timer_;
   boost::asio::steady_timer accept_retry_;
+  boost::asio::thread_pool workers_{1};  ///< source building and catch-up, off the I/O thread
   std::unique_ptr<Recorder> recorder_;
-  std::map<std::uint64_t, std::weak_ptr<Session>> sessions_;
+  struct Connection {
+    std::weak_ptr<Session> session;
+    Slot slot = Slot::pending;
+  };
+  std::map<std::uint64_t, Connection> sessions_;
   std::uint64_t next_id_ = 1;
   std::uint16_t port_ = 0;
   bool stopping_ = false;

@@ -6,6 +6,7 @@
 // Only wiring: command line -> library calls.
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "server/broker.hpp"
 #include "server/cli_input.hpp"
 #include "server/control_client.hpp"
+#include "server/control_secret.hpp"
 #include "wave_sources/sample_table.hpp"
 #include "server/scene_plan.hpp"
 #include "wave_sources/source_factory.hpp"
@@ -46,11 +48,36 @@ std::vector<double> numbers(const std::string& text, char sep, const char* flag)
   return out;
 }
 
-int serve(server::BrokerOptions opt, const std::string& source_text, const std::string& port_file) {
+bool loopback(const std::string& bind) {
+  boost::system::error_code ec;
+  const auto a = boost::asio::ip::make_address(bind, ec);
+  return !ec && a.is_loopback();
+}
+
+int serve(server::BrokerOptions opt, const std::string& source_text, const std::string& port_file,
+          std::string secret_file) {
   if (!source_text.empty()) opt.default_source = server::json_argument(source_text, "--source");
-  server::check_default_source(opt.default_source);
+  server::check_default_source(opt.default_source,
+                               {{false, opt.data_dirs, opt.output_dir}, opt.max_catch_up});
+  for (const auto& dir : opt.data_dirs) {
+    if (!std::filesystem::is_directory(dir)) throw InputError("--data-dir: " + excerpt(dir, 256) + " is not a directory");
+  }
+  if (!opt.output_dir.empty() && !std::filesystem::is_directory(opt.output_dir)) {
+    throw InputError("--output-dir: " + excerpt(opt.output_dir, 256) + " is not a directory");
+  }
+  opt.control_secret = server::new_control_secret();
   boost::asio::io_context io;
   server::Broker broker(io, opt);
+  // The secret is in force from the start, whatever the address: a broker reachable beyond
+  // loopback is never open to an unauthenticated shutdown or swap.
+  if (secret_file.empty()) secret_file = server::default_secret_path(broker.port());
+  server::write_secret_file(secret_file, opt.control_secret);
+  logger("broker")->info("control secret in {} (wavebroker ctl reads it from there)", secret_file);
+  if (!loopback(opt.bind)) {
+    logger("broker")->warn("--bind {}: reachable beyond this machine. Sessions need no secret and "
+                           "nothing is encrypted: bind 127.0.0.1 and tunnel (ssh -L) where others "
+                           "share the network", opt.bind);
+  }
   if (!port_file.empty()) {
     std::ofstream out(port_file + ".tmp");
     out << broker.port() << "\n";
@@ -61,6 +88,7 @@ int serve(server::BrokerOptions opt, const std::string& source_text, const std::
   }
   broker.start();
   io.run();
+  server::remove_secret_file(secret_file, opt.control_secret);
   logger("broker")->info("stopped");
   return 0;
 }
@@ -105,7 +133,7 @@ int sample(const SampleArgs& a) {
 }
 
 struct CtlArgs {
-  std::string host = "127.0.0.1", spec;
+  std::string host = "127.0.0.1", spec, secret_file;
   std::uint16_t port = 50007;
   long long session = -1;
   double fade_time = -1.0, timeout = 10.0;
@@ -114,6 +142,7 @@ struct CtlArgs {
 int control(const std::string& command, const CtlArgs& a) {
   nlohmann::json body = {{"command", command}};
   if (a.session >= 0) body["session"] = static_cast<std::uint64_t>(a.session);
+  body["auth"] = server::read_secret_file(a.secret_file.empty() ? server::default_secret_path(a.port) : a.secret_file);
   if (command == "swap_source") {
     if (a.session < 0) throw InputError("ctl swap: --session N is required (see ctl status)");
     body["source"] = server::json_argument(a.spec, "--spec");
@@ -126,7 +155,7 @@ int control(const std::string& command, const CtlArgs& a) {
 
 struct ServeArgs {
   server::BrokerOptions opt;
-  std::string source_text, log_level = "info", port_file;
+  std::string source_text, log_level = "info", port_file, secret_file;
 };
 
 void add_serve_options(CLI::App& app, ServeArgs& a) {
@@ -160,6 +189,30 @@ void add_serve_options(CLI::App& app, ServeArgs& a) {
                  "the record keeps the checks' errors against h = this x the client's dp")
       ->check(wavebroker::cli::positive())->capture_default_str();
   app.add_option("--port-file", a.port_file, "write the port actually bound to this file (for --port 0)");
+  app.add_option("--data-dir", opt.data_dirs,
+                 "directory whose files clients may replay (repeatable; names are relative to it; "
+                 "none: clients' replay sources are refused)")->type_size(1)->expected(1);
+  app.add_option("--output-dir", opt.output_dir,
+                 "directory where clients may have records written (an fnpf source's record); "
+                 "never replacing a file; none: refused");
+  app.add_option("--max-catch-up", opt.max_catch_up,
+                 "seconds of simulated time one request may step a model (an fnpf source at a late "
+                 "t_start or swapped in late); it runs off the I/O thread")
+      ->check(wavebroker::cli::in_range(0.0, 86400.0))->capture_default_str();
+  app.add_option("--max-control", opt.max_control, "control connections held at once (their own slots)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--max-pending", opt.max_pending,
+                 "new connections that have not yet sent hello or control; more get error busy")
+      ->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--record-max-bytes", opt.record_max_bytes,
+                 "bytes of step rows the whole record may take; past it sessions go on unrecorded")
+      ->check(CLI::Range(std::uint64_t{1} << 20, std::uint64_t{1} << 50))->capture_default_str();
+  app.add_option("--session-record-max-bytes", opt.session_record_max_bytes,
+                 "bytes of step rows one session may take in the record")
+      ->check(CLI::Range(std::uint64_t{1} << 20, std::uint64_t{1} << 50))->capture_default_str();
+  app.add_option("--secret-file", a.secret_file,
+                 "where to write the control secret (default: $XDG_RUNTIME_DIR/wavebroker/port-PORT.secret, "
+                 "else ~/.wavebroker/port-PORT.secret)");
   app.add_option("--log-level", a.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
 }
@@ -186,6 +239,8 @@ CtlCommands add_ctl_commands(CLI::App& app, CtlArgs& ca) {
   auto common = [&ca](CLI::App* c) {
     c->add_option("--host", ca.host, "broker address")->capture_default_str();
     c->add_option("--port", ca.port, "broker port")->capture_default_str();
+    c->add_option("--secret-file", ca.secret_file,
+                  "the broker's control secret (default: the file a broker on --port writes)");
     c->add_option("--timeout", ca.timeout, "seconds to wait for the answer")
         ->check(wavebroker::cli::in_range(0.001, 3600.0))
         ->capture_default_str();
@@ -241,7 +296,7 @@ int main(int argc, char** argv) {
     if (*ctl.status) return control("status", ca);
     if (*ctl.swap) return control("swap_source", ca);
     if (*ctl.shutdown) return control("shutdown", ca);
-    return serve(serve_args.opt, serve_args.source_text, serve_args.port_file);
+    return serve(serve_args.opt, serve_args.source_text, serve_args.port_file, serve_args.secret_file);
   } catch (const std::exception& e) {
     logger("broker")->critical("{}", user_message(e, "starting up"));
     return 1;

@@ -218,6 +218,12 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
 
 SessionRecord::~SessionRecord() = default;
 
+std::size_t SessionRecord::row_bytes() const {
+  // step (u64), flags (u32), t, dt, t_end, wall_time, eta_in, then the per-level rows.
+  std::size_t values = 5 + 2 * n_gauge_ + n_two_way_ + n_in_ + n_out_ + (du_in_ ? 2 : 0);
+  return 8 + 4 + 8 * values;
+}
+
 void SessionRecord::open_absorption(double gain) {
   h5("adding the absorption columns", [&] {
     H5::Attribute a = group_.createAttribute("absorption_gain", H5::PredType::NATIVE_DOUBLE,
@@ -266,7 +272,16 @@ void SessionRecord::add_step(const protocol::StepRequest& request,
 void SessionRecord::add_event(double t, const std::string& text) {
   char prefix[40];
   std::snprintf(prefix, sizeof prefix, "t=%.9g ", t);  // [s] to 1 ns at 1 s, round-off cut off
-  pending_events_.push_back(prefix + text);
+  // An event may quote a peer's request (a swap's spec): at most kMaxEventText bytes of it.
+  constexpr std::size_t kMaxEventText = 4096;
+  if (text.size() <= kMaxEventText) {
+    pending_events_.push_back(prefix + text);
+  } else {
+    std::size_t n = kMaxEventText;
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+    pending_events_.push_back(prefix + text.substr(0, n) + "... (" + std::to_string(text.size() - n) +
+                              " bytes cut)");
+  }
 }
 
 void SessionRecord::write() {
@@ -300,7 +315,8 @@ void SessionRecord::write() {
 
 // ---- Recorder ----------------------------------------------------------------------------
 
-Recorder::Recorder(const std::string& path) : path_(path) {
+Recorder::Recorder(const std::string& path, std::uint64_t total_bytes, std::uint64_t session_bytes)
+    : path_(path), total_bytes_(total_bytes), session_bytes_(session_bytes) {
   H5::Exception::dontPrint();
   try {
     file_ = std::make_unique<H5::H5File>(path, H5F_ACC_TRUNC);
@@ -332,6 +348,14 @@ SessionRecord& Recorder::open_session(std::uint64_t session_id, const protocol::
   auto& ref = *record;
   sessions_[session_id] = std::move(record);
   return ref;
+}
+
+bool Recorder::charge(std::uint64_t session_id, std::size_t bytes) {
+  std::uint64_t& mine = booked_[session_id];
+  if (mine + bytes > session_bytes_ || booked_total_ + bytes > total_bytes_) return false;
+  mine += bytes;
+  booked_total_ += bytes;
+  return true;
 }
 
 void Recorder::close_session(std::uint64_t session_id) {

@@ -78,6 +78,8 @@ class SessionRecord {
   void add_check(const CheckWindow& window);  ///< after open_checks
   void add_event(double t, const std::string& text);
   std::size_t pending_rows() const { return pending_rows_; }
+  /// Bytes one add_step adds to the file's data (the budget's measure, PROTOCOL.md [L3]).
+  std::size_t row_bytes() const;
   void write();
 
  private:
@@ -100,7 +102,9 @@ class Recorder {
  public:
   /// Creates (truncates) the file; throws InputError when it cannot. The other members throw
   /// RecordError when HDF5 fails.
-  explicit Recorder(const std::string& path);
+  /// `total_bytes` and `session_bytes` bound the step rows recorded (all sessions, one session).
+  explicit Recorder(const std::string& path, std::uint64_t total_bytes = UINT64_MAX,
+                    std::uint64_t session_bytes = UINT64_MAX);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -113,12 +117,18 @@ class Recorder {
   void close_session(std::uint64_t session_id);
   /// Writes every session's buffered rows and flushes the file to disk.
   void flush();
+  /// Books `bytes` of step rows for the session; false (nothing booked) when that passes its
+  /// own budget or the record's: the caller stops recording the session.
+  bool charge(std::uint64_t session_id, std::size_t bytes);
+  std::uint64_t booked_bytes() const { return booked_total_; }
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::unique_ptr<H5::H5File> file_;
   std::map<std::uint64_t, std::unique_ptr<SessionRecord>> sessions_;
+  std::uint64_t total_bytes_, session_bytes_, booked_total_ = 0;
+  std::map<std::uint64_t, std::uint64_t> booked_;
 };
 
 }  // namespace wavebroker::server

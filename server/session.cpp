@@ -10,13 +10,15 @@ namespace asio = boost::asio;
 using boost::system::error_code;
 
 Session::Session(asio::ip::tcp::socket socket, std::unique_ptr<SessionLogic> logic,
-                 SessionLimits limits, Closed on_closed, ShutdownRequest on_shutdown)
+                 SessionLimits limits, Closed on_closed, ShutdownRequest on_shutdown,
+                 asio::any_io_executor worker)
     : socket_(std::move(socket)),
       timer_(socket_.get_executor()),
       logic_(std::move(logic)),
       limits_(limits),
       on_closed_(std::move(on_closed)),
-      on_shutdown_(std::move(on_shutdown)) {}
+      on_shutdown_(std::move(on_shutdown)),
+      worker_(std::move(worker)) {}
 
 void Session::start() {
   error_code ec;
@@ -47,6 +49,11 @@ void Session::on_timer() {
   // connection's status requests too); once ready, from the last frame.
   const auto deadline = (logic_->ready() ? last_frame_ : connected_) + allowed;
   const auto now = std::chrono::steady_clock::now();
+  if (working_) {  // the broker is working on this session's request: not the client's delay
+    last_frame_ = now;
+    arm_timer(allowed);
+    return;
+  }
   if (now < deadline) {
     arm_timer(deadline - now);  // a frame came in meanwhile: wait for the rest
     return;
@@ -124,9 +131,14 @@ void Session::on_payload(const error_code& ec, std::size_t n) {
   }
   last_frame_ = std::chrono::steady_clock::now();
   apply(std::move(outcome));
-  // Back-pressure: a client that sends without reading its replies is not read further until
-  // they are written, so queued replies stay bounded (at most one outcome's frames).
-  if (closed_ || close_after_write_) return;
+  read_on();
+}
+
+// Back-pressure: a client that sends without reading its replies is not read further until
+// they are written, so queued replies stay bounded (at most one outcome's frames); nor while
+// its request is being worked on.
+void Session::read_on() {
+  if (closed_ || close_after_write_ || working_) return;
   if (write_queue_.empty()) {
     read_header();
   } else {
@@ -134,8 +146,34 @@ void Session::on_payload(const error_code& ec, std::size_t n) {
   }
 }
 
+void Session::start_work(Work work) {
+  working_ = true;
+  asio::post(worker_, [self = shared_from_this(), work = std::move(work)] {
+    Finish finish;
+    try {
+      finish = work();
+    } catch (const std::exception& e) {  // Work catches its own errors; this is the last guard
+      const std::string text = e.what();
+      finish = [text]() -> Outcome { throw std::runtime_error(text); };
+    }
+    asio::post(self->socket_.get_executor(), [self, finish = std::move(finish)] {
+      self->working_ = false;
+      if (self->closed_) {
+        self->logic_->finish(self->finish_after_work_);
+        return;
+      }
+      self->apply(self->logic_->complete(finish));
+      self->read_on();
+    });
+  });
+}
+
 void Session::apply(Outcome outcome) {
   for (auto& f : outcome.frames) send(std::move(f));
+  if (outcome.work) {
+    start_work(std::move(outcome.work));
+    return;
+  }
   if (outcome.after == After::keep_open) return;
   close_after_write_ = true;
   timer_.cancel();
@@ -180,13 +218,21 @@ void Session::truncated(const std::string& what) {
 
 void Session::shutdown() {
   if (closed_) return;
+  if (working_) {  // its request still runs on the worker: no bye to send yet
+    close("broker shutdown");
+    return;
+  }
   apply(logic_->on_shutdown());
 }
 
 void Session::close(const char* why) {
   if (closed_) return;
   closed_ = true;
-  logic_->finish(why);
+  if (working_) {
+    finish_after_work_ = why;  // the worker still reads this session's request: finish after it
+  } else {
+    logic_->finish(why);
+  }
   timer_.cancel();
   error_code ignored;
   socket_.shutdown(asio::ip::tcp::socket::shutdown_both, ignored);

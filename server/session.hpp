@@ -5,7 +5,9 @@
 // closed hello_timeout after it connected; a ready session idle_timeout after its last frame, by
 // a deadline timer that is armed once and re-armed only when it fires early (each frame just
 // stamps the time it arrived), so the per-step path does no timer work. Handlers check
-// error_code first and never throw.
+// error_code first and never throw. Work that SessionLogic defers (Outcome::work) runs on the
+// broker's worker; the session reads nothing more until it is finished, and no deadline runs
+// out meanwhile.
 
 #include <array>
 #include <chrono>
@@ -13,6 +15,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include <utility>  // before Asio: Boost 1.74 Asio uses std::exchange without including it
 
@@ -35,23 +38,31 @@ class Session : public std::enable_shared_from_this<Session> {
   using ShutdownRequest = std::function<void()>;
 
   Session(boost::asio::ip::tcp::socket socket, std::unique_ptr<SessionLogic> logic,
-          SessionLimits limits, Closed on_closed, ShutdownRequest on_shutdown);
+          SessionLimits limits, Closed on_closed, ShutdownRequest on_shutdown,
+          boost::asio::any_io_executor worker);
 
   void start();
   /// Broker shutdown: send bye, then close once it is written.
   void shutdown();
-  /// Closes at once, without a goodbye (the broker is being destroyed). Idempotent.
-  void abort(const char* why) { close(why); }
+  /// Closes at once, without a goodbye (the broker is being destroyed, its worker stopped and
+  /// joined: no deferred work runs any more). Idempotent.
+  void abort(const char* why) {
+    working_ = false;
+    close(why);
+  }
   std::uint64_t id() const { return logic_->id(); }
   /// A control addressed to this session from another connection (see SessionLogic).
-  nlohmann::json control(const nlohmann::json& body) { return logic_->local_control(body); }
+  ControlJob control(const nlohmann::json& body) { return logic_->local_control(body); }
   nlohmann::json summary() const { return logic_->summary(); }
+  bool closed() const { return closed_; }
 
  private:
   void read_header();
   void on_header(const boost::system::error_code& ec, std::size_t n);
   void on_payload(const boost::system::error_code& ec, std::size_t n);
   void apply(Outcome outcome);
+  void start_work(Work work);
+  void read_on();
   void send(protocol::Bytes frame);
   void write_next();
   void arm_timer(std::chrono::steady_clock::duration after);
@@ -66,6 +77,7 @@ class Session : public std::enable_shared_from_this<Session> {
   SessionLimits limits_;
   Closed on_closed_;
   ShutdownRequest on_shutdown_;
+  boost::asio::any_io_executor worker_;
   std::array<std::uint8_t, protocol::kHeaderSize> header_bytes_{};
   protocol::FrameHeader header_{};
   std::vector<std::uint8_t> payload_;
@@ -74,6 +86,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool close_after_write_ = false;
   bool read_paused_ = false;  ///< next read waits until the write queue drains
   bool closed_ = false;
+  bool working_ = false;       ///< deferred work is running on the worker
+  std::string finish_after_work_;  ///< closed while working: why, for logic_->finish afterwards
 };
 
 }  // namespace wavebroker::server

@@ -1,5 +1,6 @@
 // SessionLogic: the control commands (PROTOCOL.md §5.3 and §8, "Control"): status, swap_source
-// and shutdown, for the sender's own session or, through the broker, for another one.
+// and shutdown, for the sender's own session or, through the broker, for another one. What acts
+// beyond the sender's own session needs the broker's secret (§8.1, "Authentication").
 #include <string>
 
 #include "common/format.hpp"
@@ -19,11 +20,41 @@ nlohmann::json refused(const std::string& command, const std::string& why) {
   return {{"command", command}, {"ok", false}, {"error", why}};
 }
 
+// Compares in time independent of where the strings differ.
+bool same_secret(const std::string& given, const std::string& secret) {
+  unsigned char diff = given.size() == secret.size() ? 0 : 1;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    diff |= static_cast<unsigned char>(given[i] ^ secret[i % std::max<std::size_t>(secret.size(), 1)]);
+  }
+  return diff == 0 && !secret.empty();
+}
+
 }  // namespace
+
+bool SessionLogic::authorized(const nlohmann::json& body) const {
+  return body.contains("auth") && same_secret(body["auth"].get<std::string>(), config_.control_secret);
+}
 
 Outcome SessionLogic::on_control(protocol::ByteSpan payload) {
   const protocol::Control c = protocol::decode_control(payload);  // keys and types checked
   const std::string command = c.body.at("command").get<std::string>();
+  if (slot_ == Slot::pending) {  // a connection that controls before (or without) hello
+    if (config_.claim_slot && !config_.claim_slot(Slot::control)) {
+      return fail(protocol::ErrorCode::busy, "the broker holds as many control connections as its "
+                                   "--max-control allows; try again later");
+    }
+    slot_ = Slot::control;
+  }
+  // Only the sender's own session, once it said hello, is open to it without the secret.
+  const bool own = ready() && (!c.body.contains("session") || c.body["session"] == id_);
+  const bool needs_secret = command == "shutdown" || (!own && (c.body.contains("session") || command == "status"));
+  if (needs_secret && !authorized(c.body)) {
+    return fail(protocol::ErrorCode::unauthorized,
+                "control " + excerpt(command) + (c.body.contains("auth") ? " with a wrong \"auth\"" : " without \"auth\"") +
+                    ": shutdown, another session's status or swap and the list of sessions need the "
+                    "broker's control secret (wavebroker ctl reads it from the file the broker "
+                    "printed at start)");
+  }
   if (command == "shutdown") {
     logger("session")->warn("session {}: {} asked the broker to shut down", id_,
                             ready() ? "client " + excerpt(hello_.client_name) : std::string("a control connection"));
@@ -35,25 +66,29 @@ Outcome SessionLogic::on_control(protocol::ByteSpan payload) {
     return {{protocol::frame(reply), protocol::frame(protocol::Bye{"shutdown"})},
             After::shutdown_broker};
   }
-  const bool for_other = c.body.contains("session") && !(c.body["session"] == id_ && ready());
-  nlohmann::json reply;
-  if (for_other || (!ready() && command == "status")) {
-    reply = config_.broker_control ? config_.broker_control(c.body) : refused(command, "no broker to ask");
+  ControlJob job;
+  if (!own && (c.body.contains("session") || command == "status")) {
+    job = config_.broker_control ? config_.broker_control(c.body)
+                                 : ControlJob{refused(command, "no broker to ask"), {}};
   } else {
-    reply = local_control(c.body);
+    job = local_control(c.body);
   }
-  return {{protocol::frame(protocol::ControlReply{reply})}};
+  if (!job.work) return {{protocol::frame(protocol::ControlReply{job.reply})}};
+  return run_or_defer([work = std::move(job.work)]() -> Finish {
+    auto make_reply = work();
+    return [make_reply] { return Outcome{{protocol::frame(protocol::ControlReply{make_reply()})}}; };
+  });
 }
 
-nlohmann::json SessionLogic::local_control(const nlohmann::json& body) {
+ControlJob SessionLogic::local_control(const nlohmann::json& body) {
   const std::string command = body.value("command", "");
   if (!ready()) {
-    return refused(command, "session " + std::to_string(id_) + " has not said hello: send hello "
-                            "first, or name a running session with \"session\"");
+    return {refused(command, "session " + std::to_string(id_) + " has not said hello: send hello "
+                             "first, or name a running session with \"session\""), {}};
   }
-  if (command == "status") return status();
+  if (command == "status") return {status(), {}};
   if (command == "swap_source") return swap_source(body);
-  return refused(command, "not a per-session command");
+  return {refused(command, "not a per-session command"), {}};
 }
 
 nlohmann::json SessionLogic::summary() const {
@@ -87,11 +122,37 @@ nlohmann::json SessionLogic::status() const {
   return reply;
 }
 
-nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
+// The new source is built and brought to the session's time on a worker; finish_swap, on the
+// I/O thread, takes it the rest of the way (the session may have stepped on meanwhile when the
+// swap came from another connection) and starts the fade.
+ControlJob SessionLogic::swap_source(const nlohmann::json& body) {
+  const std::uint64_t id = id_;
+  return {{}, [this, body, id, spec = body.at("source"), scene = hello_.scene, t = t_next_,
+               policy = config_.policy]() -> std::function<nlohmann::json()> {
+            try {
+              waves::WaveSourcePtr next = make_session_source(spec, scene, "control.source", policy);
+              next->advance_to(t);
+              auto box = std::make_shared<waves::WaveSourcePtr>(std::move(next));
+              return [this, box, body] { return finish_swap(std::move(*box), body); };
+            } catch (const InputError& e) {
+              const std::string error = e.what();
+              logger("session")->warn("session {}: swap_source rejected: {}", id, error);
+              return [error] { return refused("swap_source", error); };
+            } catch (const std::exception& e) {  // the new source failed while reaching t (a
+              const std::string error =           // model that went unstable): the old one serves on
+                  "control.source: the new source failed to reach t = " + number_text(t) +
+                  " s: " + user_message(e, "building the new source");
+              logger("session")->warn("session {}: swap_source rejected: {}", id, error);
+              return [error] { return refused("swap_source", error); };
+            }
+          }};
+}
+
+nlohmann::json SessionLogic::finish_swap(waves::WaveSourcePtr next, const nlohmann::json& body) {
   nlohmann::json reply = {{"command", "swap_source"}};
+  if (!ready()) return refused("swap_source", "session " + std::to_string(id_) + " closed meanwhile");
   try {
     const JsonFields f(body, "control");
-    auto next = make_session_source(f.object("source"), hello_.scene, "control.source");
     // Default: one period of the new source (of the old one if the new has none).
     const double fade_time =
         f.number_or("fade_time", next->period().value_or(source_->period().value_or(config_.default_fade_time)));
@@ -109,7 +170,7 @@ nlohmann::json SessionLogic::swap_source(const nlohmann::json& body) {
       logger("session")->warn("session {}: the new source is not the fnpf model: two-way coupling "
                               "stops when the cross-fade ends", id_);
     }
-    next->advance_to(t_next_);
+    next->advance_to(t_next_);  // the steps the session went on meanwhile (none for its own swap)
     const nlohmann::json advice = described_with_advice(*next, id_);
     start_fade(std::move(next), fade_time);
     reply["ok"] = true;

@@ -37,11 +37,11 @@ void require_finite_source(const protocol::BoundaryValues& v) {
 }  // namespace
 
 waves::WaveSourcePtr make_session_source(const nlohmann::json& spec, const protocol::Scene& scene,
-                                         const std::string& path) {
+                                         const std::string& path, const waves::SourcePolicy& policy) {
   if (spec.is_object() && spec.contains("depth")) {
     throw InputError(path + ".depth: not allowed: the source's depth is hello.scene.depth");
   }
-  return waves::make_source(spec, scene.depth, scene.g, path);
+  return waves::make_source(spec, scene.depth, scene.g, path, policy);
 }
 
 nlohmann::json described_with_advice(const waves::WaveSource& source, std::uint64_t id) {
@@ -72,6 +72,20 @@ Outcome SessionLogic::on_frame(const protocol::FrameHeader& header, protocol::By
     return fail(ErrorCode::bad_payload, e.what());
   } catch (const std::exception& e) {
     const std::string text = user_message(e, std::string("serving a ") + protocol::message_name(header.type));
+    logger("session")->error("session {}: internal error: {}", id_, text);
+    return fail(ErrorCode::internal, "broker internal error: " + text);
+  }
+}
+
+Outcome SessionLogic::complete(const Finish& finish) {
+  try {
+    return finish();
+  } catch (const ProtocolError& e) {
+    return fail(e.code(), e.what());
+  } catch (const InputError& e) {
+    return fail(ErrorCode::bad_payload, e.what());
+  } catch (const std::exception& e) {
+    const std::string text = user_message(e, "finishing a request");
     logger("session")->error("session {}: internal error: {}", id_, text);
     return fail(ErrorCode::internal, "broker internal error: " + text);
   }
@@ -111,28 +125,57 @@ Outcome SessionLogic::on_client_error(protocol::ByteSpan payload) {
   return {{}, After::close};
 }
 
+Outcome SessionLogic::run_or_defer(Work work) {
+  if (!config_.defer_work) return work()();
+  return {{}, After::keep_open, std::move(work)};
+}
+
 Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
   hello_ = protocol::decode_hello(payload);
   protocol::validate_scene(hello_.scene);
-  const bool given = !hello_.source.is_null();
-  try {
-    source_ = make_session_source(given ? hello_.source : config_.default_source, hello_.scene,
-                                  given ? "hello.source" : "the broker's default source");
-  } catch (const InputError& e) {
-    return fail(ErrorCode::bad_source, e.what());
+  if (config_.claim_slot && !config_.claim_slot(Slot::session)) {
+    return fail(ErrorCode::busy, "the broker serves as many sessions as its --max-sessions allows; "
+                                 "try again later");
   }
+  slot_ = Slot::session;
   if (hello_.scene.two_way) {
     two_way_ = std::make_unique<TwoWayCoupling>(*hello_.scene.two_way, hello_.scene.two_way_x);
-    if (!attach_two_way(*source_)) {
-      return fail(ErrorCode::bad_scene,
-                  "hello.scene.two_way: two-way coupling blends the SPH surface into the bundled "
-                  "FNPF model, so it needs the \"fnpf\" source, not " +
-                      source_->describe().value("kind", std::string("?")));
-    }
   }
+  // Built and brought to t_start on a worker (a stream-function solve, a replay's read and an
+  // FNPF catch-up take long); nothing else touches this session until hello_ready.
+  const bool given = !hello_.source.is_null();
+  Work work = [this, spec = given ? hello_.source : config_.default_source,
+               where = std::string(given ? "hello.source" : "the broker's default source")]() -> Finish {
+    std::string error;
+    ErrorCode code = ErrorCode::bad_source;
+    try {
+      waves::WaveSourcePtr source = make_session_source(spec, hello_.scene, where, config_.policy);
+      if (two_way_ && !attach_two_way(*source)) {
+        code = ErrorCode::bad_scene;
+        error = "hello.scene.two_way: two-way coupling blends the SPH surface into the bundled FNPF "
+                "model, so it needs the \"fnpf\" source, not " +
+                source->describe().value("kind", std::string("?"));
+      } else {
+        source->advance_to(hello_.scene.t_start);
+        auto box = std::make_shared<waves::WaveSourcePtr>(std::move(source));
+        return [this, box] { return hello_ready(std::move(*box)); };
+      }
+    } catch (const InputError& e) {
+      error = e.what();
+    } catch (const std::exception& e) {
+      code = ErrorCode::internal;
+      error = "broker internal error: " + user_message(e, "building the source");
+    }
+    return [this, code, error] { return state_ == State::closed ? Outcome{} : fail(code, error); };
+  };
+  return run_or_defer(std::move(work));
+}
+
+Outcome SessionLogic::hello_ready(waves::WaveSourcePtr source) {
+  if (state_ == State::closed) return {};
+  source_ = std::move(source);
   t_next_ = hello_.scene.t_start;
   dt_last_ = hello_.scene.dt_coupling;
-  source_->advance_to(t_next_);
   protocol::Welcome w;
   try {
     w = welcome();
@@ -203,6 +246,7 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   if (checks_ && checks_->add(req.t, req.eta_gauge, eta_target_now_)) report_checks();
   eta_target_now_.assign(reply.values.eta_target.begin(), reply.values.eta_target.end());
 
+  if (record_ && !config_.recorder->charge(id_, record_->row_bytes())) stop_recording();
   if (record_) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -250,6 +294,20 @@ Outcome SessionLogic::on_shutdown() {
   if (record_) record_->add_event(t_next_, "broker shutdown");
   finish("broker shutdown");
   return {{protocol::frame(protocol::Bye{"shutdown"})}, After::close};
+}
+
+void SessionLogic::stop_recording() {
+  const std::string text = "record budget spent (the broker's --session-record-max-bytes or "
+                           "--record-max-bytes): steps from " + std::to_string(next_step_) +
+                           " on are served but not recorded";
+  logger("record")->warn("session {}: {}", id_, text);
+  try {
+    record_->add_event(t_next_, text);
+    config_.recorder->close_session(id_);
+  } catch (const std::exception& e) {
+    logger("record")->error("session {}: could not close its record: {}", id_, e.what());
+  }
+  record_ = nullptr;
 }
 
 void SessionLogic::finish(const std::string& why) {

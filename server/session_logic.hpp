@@ -21,6 +21,7 @@
 #include "protocol/frame.hpp"
 #include "protocol/messages.hpp"
 #include "wave_sources/cross_fade.hpp"
+#include "wave_sources/source_factory.hpp"
 #include "wave_sources/wave_source.hpp"
 
 namespace wavebroker::server {
@@ -31,6 +32,23 @@ class ActiveAbsorption;
 class AccuracyMonitor;
 class TwoWayCoupling;
 
+struct Outcome;
+/// Work that must not hold the broker's I/O thread (building a source: a stream-function solve,
+/// a replay's read, a model's catch-up). It runs on a worker and returns the Finish that
+/// completes it on the I/O thread. Work touches no state of the session but what it captured.
+using Finish = std::function<Outcome()>;
+using Work = std::function<Finish()>;
+
+/// A control reply, or the work that makes it: `work` runs on a worker and returns what makes
+/// the reply on the I/O thread.
+struct ControlJob {
+  nlohmann::json reply;
+  std::function<std::function<nlohmann::json()>()> work = {};
+};
+
+/// What a connection occupies at the broker (separate limits, PROTOCOL.md [L1]).
+enum class Slot { pending, session, control };
+
 struct SessionConfig {
   std::string broker_name = "wavebroker";
   nlohmann::json default_source;     ///< used when the hello names no source
@@ -39,8 +57,18 @@ struct SessionConfig {
   Recorder* recorder = nullptr;      ///< null: nothing recorded
   std::function<std::size_t()> live_sessions;  ///< for status replies (may be empty)
   /// Control addressed to the broker or to another session (body has "session": N, or a
-  /// status from a connection without hello); returns the reply body. Empty: not available.
-  std::function<nlohmann::json(const nlohmann::json& body)> broker_control;
+  /// status from a connection without hello), already authorized; returns the reply or the
+  /// work that makes it. Empty: not available.
+  std::function<ControlJob(const nlohmann::json& body)> broker_control;
+  /// Moves this connection into a slot of `kind`; false when that kind's slots are all taken.
+  /// Empty: always granted.
+  std::function<bool(Slot kind)> claim_slot;
+  /// The broker's control secret (PROTOCOL.md §8.1): a control that acts beyond the sender's own
+  /// session must carry it as "auth". Empty: no such control is accepted.
+  std::string control_secret;
+  waves::SourcePolicy policy{{false, {}, {}}, 600.0};  ///< files and catch-up a client may ask for
+  bool defer_work = false;  ///< true: heavy work comes back as Outcome::work (the broker runs it
+                            ///< on a worker); false: it runs inline (tests, embedded uses)
   double check_window = 0.0;     ///< [s] accuracy-check window; 0: the source's period (else 1 s)
   double check_h_over_dp = 2.0;  ///< the checks compare errors with h = check_h_over_dp * dp
 };
@@ -50,6 +78,7 @@ enum class After { keep_open, close, shutdown_broker };
 struct Outcome {
   std::vector<protocol::Bytes> frames;  ///< complete frames, to send in order
   After after = After::keep_open;
+  Work work = {};  ///< set: run it off the I/O thread, read nothing more until its Finish is applied
 };
 
 class SessionLogic {
@@ -61,6 +90,8 @@ class SessionLogic {
 
   /// A complete frame whose header and checksum have been verified.
   Outcome on_frame(const protocol::FrameHeader& header, protocol::ByteSpan payload);
+  /// Completes deferred work on the I/O thread (what Outcome::work returned); never throws.
+  Outcome complete(const Finish& finish);
   /// A framing error found by the transport (bad magic, oversize, checksum, truncated, ...).
   Outcome on_protocol_error(const protocol::ProtocolError& error);
   /// The peer stayed silent longer than allowed, or sent no hello in time.
@@ -71,8 +102,9 @@ class SessionLogic {
   void finish(const std::string& why);
 
   /// status / swap_source applied to this session (for controls sent from another connection);
-  /// returns the reply body, {"ok": false, "error": ...} if this session cannot take it.
-  nlohmann::json local_control(const nlohmann::json& body);
+  /// returns the reply body, {"ok": false, "error": ...} if this session cannot take it, or the
+  /// work that makes it (a swap builds its source off the I/O thread).
+  ControlJob local_control(const nlohmann::json& body);
   /// One line of a broker-wide status: id, client, step, t, source kind.
   nlohmann::json summary() const;
 
@@ -93,11 +125,16 @@ class SessionLogic {
   Outcome on_bye(protocol::ByteSpan payload);
   Outcome on_client_error(protocol::ByteSpan payload);
   Outcome fail(protocol::ErrorCode code, const std::string& message);
+  Outcome run_or_defer(Work work);
+  Outcome hello_ready(waves::WaveSourcePtr source);
+  bool authorized(const nlohmann::json& body) const;
   protocol::Welcome welcome();
-  nlohmann::json swap_source(const nlohmann::json& body);
+  ControlJob swap_source(const nlohmann::json& body);
+  nlohmann::json finish_swap(waves::WaveSourcePtr next, const nlohmann::json& body);
   void start_fade(waves::WaveSourcePtr next, double fade_time);
   nlohmann::json status() const;
   void advance_source(double t);
+  void stop_recording();
   // session_services.cpp
   void start_services();
   void start_checks();
@@ -108,6 +145,7 @@ class SessionLogic {
   std::uint64_t id_;
   SessionConfig config_;
   State state_ = State::awaiting_hello;
+  Slot slot_ = Slot::pending;
   protocol::Hello hello_;
   waves::WaveSourcePtr source_;
   waves::CrossFade* fade_ = nullptr;  ///< source_ while a swap is cross-faded
@@ -127,7 +165,7 @@ class SessionLogic {
 /// depth; throws InputError for a spec the wave-source module refuses or one that gives "depth"
 /// (the scene's depth is the source's: PROTOCOL.md §5.1.2).
 waves::WaveSourcePtr make_session_source(const nlohmann::json& spec, const protocol::Scene& scene,
-                                         const std::string& path);
+                                         const std::string& path, const waves::SourcePolicy& policy);
 
 /// The source's description with the validity advice ("warnings"), each piece logged for
 /// session `id`; throws InputError when the description is over protocol::kMaxDescription bytes.

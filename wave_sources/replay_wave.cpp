@@ -311,12 +311,16 @@ void refuse_in_paddle_mode(const JsonFields& f, std::initializer_list<std::strin
 }
 
 // The record the spec names (text or HDF5), with its columns, scale and offset.
-TimeSeries read_record(const JsonFields& f, ReplayParams& p, const char* value_key) {
+TimeSeries read_record(const JsonFields& f, ReplayParams& p, const char* value_key,
+                       const FileAccess& files) {
   std::string format = f.string_or("format", "auto");
   if (format != "auto" && format != "text" && format != "hdf5") {
     f.fail("format", excerpt(format) + " is not \"auto\", \"text\" or \"hdf5\"");
   }
-  if (format == "auto") format = looks_like_hdf5(p.file) ? "hdf5" : "text";
+  // Opened once, checked (regular, not too large, beneath --data-dir for a client's name), and
+  // read through that descriptor: nothing can block or swap the file in between.
+  const OpenedFile file = open_for_reading(files, p.file, f.path("file"), kMaxFileBytes);
+  if (format == "auto") format = looks_like_hdf5(file.path()) ? "hdf5" : "text";
   SeriesColumns columns;
   if (f.has("time_column")) columns.time = column_ref(f, "time_column");
   if (f.has(value_key)) {
@@ -336,12 +340,13 @@ TimeSeries read_record(const JsonFields& f, ReplayParams& p, const char* value_k
   TimeSeries series;
   try {
     if (format == "hdf5") {
-      series = read_hdf5_series(p.file, {f.string("dataset"), f.string_or("time_dataset", "")}, columns);
+      series = read_hdf5_series(file.path(), {f.string("dataset"), f.string_or("time_dataset", "")},
+                                columns, p.file);
     } else {
       for (const char* key : {"dataset", "time_dataset"}) {
         if (f.has(key)) f.fail(key, "is for HDF5 files only; " + excerpt(p.file, 256) + " is read as text");
       }
-      series = read_text_series(p.file, columns);
+      series = read_text_series(file.path(), columns, nullptr, p.file);
     }
   } catch (const InputError& e) {
     f.fail("file", e.what());
@@ -416,7 +421,7 @@ WaveSourcePtr make_eta_replay(const JsonFields& f, const ReplayParams& p, const 
 
 }  // namespace
 
-WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
+WaveSourcePtr make_replay(const JsonFields& f, double depth, double g, const FileAccess& files) {
   f.only({"kind", "file", "format", "time_column", "column", "paddle_column", "scale",
           "time_offset", "x_gauge", "f_min", "f_max", "direction", "depth", "taper", "time_dataset",
           "dataset"});
@@ -433,7 +438,7 @@ WaveSourcePtr make_replay(const JsonFields& f, double depth, double g) {
   }
   p.input = paddle ? ReplayInput::paddle : ReplayInput::eta;
   const char* value_key = paddle ? "paddle_column" : "column";
-  const TimeSeries series = read_record(f, p, value_key);
+  const TimeSeries series = read_record(f, p, value_key, files);
   if (paddle) {
     refuse_in_paddle_mode(f, {"x_gauge", "f_min", "f_max", "direction", "taper"});
     return std::make_unique<ReplayWave>(series, p);

@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "common/file_access.hpp"
 #include "common/json_fields.hpp"
 #include "wave_theory/time_series.hpp"
 #include "wave_sources/wave_source.hpp"
@@ -115,6 +116,7 @@ class ReplayWave final : public WaveSource {
 };
 
 /// Builds a ReplayWave from its spec (keys in the .cpp and docs/wave_sources.md); reads the file.
-WaveSourcePtr make_replay(const JsonFields& f, double depth, double g);
+/// The file is opened under `files` (a client's name: beneath the operator's --data-dir).
+WaveSourcePtr make_replay(const JsonFields& f, double depth, double g, const FileAccess& files);
 
 }  // namespace wavebroker::waves

@@ -75,17 +75,18 @@ WaveSourcePtr make_stokes(const JsonFields& f, int order, double depth, double g
   return wave;
 }
 
-WaveSourcePtr make_kind(const nlohmann::json& spec, double depth, double g, const std::string& path);
+WaveSourcePtr make_kind(const nlohmann::json& spec, double depth, double g, const std::string& path,
+                        const SourcePolicy& policy);
 
 }  // namespace
 
 WaveSourcePtr make_source(const nlohmann::json& spec, double depth, double g,
-                          const std::string& path) {
+                          const std::string& path, const SourcePolicy& policy) {
   if (!(depth > 0.0) || !(g > 0.0)) {
     throw InputError(path + ": scene depth and g must be positive to build a wave source");
   }
   try {
-    return make_kind(spec, depth, g, path);
+    return make_kind(spec, depth, g, path, policy);
   } catch (const InputError&) {
     throw;
   } catch (const std::bad_alloc&) {
@@ -98,7 +99,7 @@ WaveSourcePtr make_source(const nlohmann::json& spec, double depth, double g,
 namespace {
 
 WaveSourcePtr make_kind(const nlohmann::json& spec, double depth, double g,
-                        const std::string& path) {
+                        const std::string& path, const SourcePolicy& policy) {
   JsonFields f(spec, path);
   const std::string kind = f.string("kind");
   if (kind == "airy") return make_airy(f, depth, g);
@@ -107,8 +108,8 @@ WaveSourcePtr make_kind(const nlohmann::json& spec, double depth, double g,
   if (kind == "stokes5") return make_stokes(f, 5, depth, g);
   if (kind == "streamfunction") return make_streamfunction(f, depth, g);
   if (kind == "irregular") return make_irregular(f, depth, g);
-  if (kind == "replay") return make_replay(f, depth, g);
-  if (kind == "fnpf") return fnpf::make_fnpf(f, depth, g);
+  if (kind == "replay") return make_replay(f, depth, g, policy.files);
+  if (kind == "fnpf") return fnpf::make_fnpf(f, depth, g, policy);
   constexpr const char* kAvailable =
       "available: airy, stokes2, stokes3, stokes5, streamfunction, irregular, replay, fnpf";
   f.fail("kind", "unknown wave-source kind " + excerpt(kind) + " (" + kAvailable + ")");

@@ -180,10 +180,10 @@ std::size_t resolve_column(const ColumnRef& c, const TextLayout& layout, std::si
     }
     const auto it = std::find(layout.names.begin(), layout.names.end(), *name);
     if (it == layout.names.end()) {
-      std::string list;
-      for (const auto& n : layout.names) list += (list.empty() ? "" : ", ") + n;
+      // The header's names are the file's contents: never quoted (the file may not be the user's).
       throw InputError(where + ": no " + std::string(role) + " column named " + excerpt(*name) +
-                       " in the header (columns: " + list + ")");
+                       " among the header's " + std::to_string(layout.names.size()) +
+                       " names (matched exactly; `head -1` the file to see them)");
     }
     index = static_cast<std::size_t>(it - layout.names.begin());
   } else {
@@ -217,7 +217,7 @@ std::string DataProblems::summary(std::size_t max_listed, const std::string& whe
     s << ")";
   };
   list(missing_cells, "missing/NaN cells, rows dropped", [&](const MissingCell& m) {
-    return where + " " + std::to_string(m.line) + " t=" + format_number(m.t) + " s " + excerpt(m.text, 16);
+    return where + " " + std::to_string(m.line) + " t=" + format_number(m.t) + " s";
   });
   list(repeated_times, "repeated times, later rows dropped", [&](const RepeatedTime& r) {
     return where + " " + std::to_string(r.line) + " t=" + format_number(r.t) + " s";
@@ -251,10 +251,11 @@ void require_regular_file(const std::string& path) {
   }
 }
 
-TimeSeries read_text_series(const std::string& path, const SeriesColumns& columns,
-                            TextLayout* layout_out) {
-  require_regular_file(path);
-  std::ifstream in(path);
+TimeSeries read_text_series(const std::string& open_path, const SeriesColumns& columns,
+                            TextLayout* layout_out, const std::string& name) {
+  const std::string& path = name.empty() ? open_path : name;  // what messages call it
+  require_regular_file(open_path);
+  std::ifstream in(open_path);
   if (!in) throw InputError(path + ": cannot open the file for reading");
   auto where = [&path](std::size_t line) { return path + ":" + std::to_string(line); };
 
@@ -385,13 +386,14 @@ Cell number_cell(double x) {
 
 }  // namespace
 
-TimeSeries read_hdf5_series(const std::string& path, const Hdf5Datasets& names,
-                            const SeriesColumns& columns) {
+TimeSeries read_hdf5_series(const std::string& open_path, const Hdf5Datasets& names,
+                            const SeriesColumns& columns, const std::string& name) {
+  const std::string& path = name.empty() ? open_path : name;  // what messages call it
   H5::Exception::dontPrint();
-  require_regular_file(path);
+  require_regular_file(open_path);
   std::optional<H5::H5File> file;
   try {
-    file.emplace(path, H5F_ACC_RDONLY);
+    file.emplace(open_path, H5F_ACC_RDONLY);
   } catch (const H5::Exception& e) {
     throw InputError(path + ": cannot open as an HDF5 file (" + e.getDetailMsg() + ")");
   }

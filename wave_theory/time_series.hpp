@@ -106,8 +106,10 @@ inline constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{256} << 20;  ///<
 void require_regular_file(const std::string& path);
 
 /// Reads one signal from a text file. Throws InputError "<file>:<line>: ..." for bad input.
+/// `name`: what messages call the file (default: `path`), e.g. the user's name for a file opened
+/// as /proc/self/fd/N. Messages never quote the file's contents.
 TimeSeries read_text_series(const std::string& path, const SeriesColumns& columns,
-                            TextLayout* layout = nullptr);
+                            TextLayout* layout = nullptr, const std::string& name = {});
 
 struct Hdf5Datasets {
   std::string dataset;       ///< 2-D table [rows x columns], or 1-D signal
@@ -118,7 +120,7 @@ struct Hdf5Datasets {
 /// header); with a 1-D dataset the signal is index 0. Throws InputError naming the file and the
 /// dataset ("<file>: dataset \"<name>\", row <r>: ...").
 TimeSeries read_hdf5_series(const std::string& path, const Hdf5Datasets& datasets,
-                            const SeriesColumns& columns);
+                            const SeriesColumns& columns, const std::string& name = {});
 
 /// Whether the file starts with the HDF5 signature "\x89HDF\r\n\x1a\n" (false if unreadable).
 bool looks_like_hdf5(const std::string& path);

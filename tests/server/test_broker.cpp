@@ -244,13 +244,14 @@ TEST_F(BrokerBadInput, StreamEndingBetweenFramesIsNotTruncated) {
 TEST(BrokerTimeouts, HelloDeadlineCountsFromConnectingWhateverElseArrives) {
   BrokerOptions o;
   o.limits.hello_timeout = 0.6;
+  o.control_secret = "s3cret";
   EmbeddedBroker broker(any_port(o));
   RawSocket s(broker.port());
   const auto connected = std::chrono::steady_clock::now();
   // A status every 0.1 s, each answered, never a hello: the connection still ends at 0.6 s.
   std::optional<protocol::ErrorMessage> error;
   while (!error && std::chrono::steady_clock::now() - connected < std::chrono::seconds(10)) {
-    s.send(protocol::frame(protocol::Control{{{"command", "status"}}}));
+    s.send(protocol::frame(protocol::Control{{{"command", "status"}, {"auth", "s3cret"}}}));
     auto f = s.receive();
     ASSERT_TRUE(f) << "closed without an error frame";
     if (f->first.type == MessageType::error) error = protocol::decode_error(f->second);
@@ -404,6 +405,7 @@ TEST(BrokerLimits, ConnectionsBeyondMaxSessionsGetBusyAndLaterOnesAreServed) {
   b.connect(flume(), airy());
   {
     RawSocket third(broker.port());
+    third.send(protocol::frame(hello()));
     auto f = third.receive();
     ASSERT_TRUE(f);
     ASSERT_EQ(f->first.type, protocol::MessageType::error);
@@ -462,6 +464,7 @@ nlohmann::json control_over(RawSocket& s, const nlohmann::json& body) {
 TEST(BrokerControl, AControlConnectionListsSessionsAndSwapsAnothersSource) {
   BrokerOptions o;
   o.port = 0;
+  o.control_secret = "s3cret";
   EmbeddedBroker broker(o);
   client::ClientOptions co;
   co.port = broker.port();
@@ -471,7 +474,7 @@ TEST(BrokerControl, AControlConnectionListsSessionsAndSwapsAnothersSource) {
   for (int k = 0; k < 20; ++k) run.step(g);
 
   RawSocket ctl(broker.port());  // no hello: a control-only connection (wavebroker ctl)
-  const auto status = control_over(ctl, {{"command", "status"}});
+  const auto status = control_over(ctl, {{"command", "status"}, {"auth", "s3cret"}});
   ASSERT_EQ(status["ok"], true);
   ASSERT_TRUE(status["sessions"].is_array());  // one type per field: the list, and the count
   ASSERT_EQ(status["sessions"].size(), 2u);    // the session and this control connection
@@ -480,16 +483,16 @@ TEST(BrokerControl, AControlConnectionListsSessionsAndSwapsAnothersSource) {
   EXPECT_EQ(status["sessions"][0]["step"], 20);
   EXPECT_EQ(status["sessions"][1]["ready"], false);
   // A status for the running session, asked from here, has the count and no list.
-  const auto one = control_over(ctl, {{"command", "status"}, {"session", 1}});
+  const auto one = control_over(ctl, {{"command", "status"}, {"session", 1}, {"auth", "s3cret"}});
   EXPECT_EQ(one["open_sessions"], 2);
   EXPECT_FALSE(one.contains("sessions"));
 
-  const auto swap = control_over(ctl, {{"command", "swap_source"}, {"session", 1},
+  const auto swap = control_over(ctl, {{"command", "swap_source"}, {"session", 1}, {"auth", "s3cret"},
                                        {"source", airy(0.05, 2.0)}, {"fade_time", 0.5}});
   ASSERT_EQ(swap["ok"], true) << swap.dump();
   EXPECT_NEAR(swap["t_from"].get<double>(), 0.2, 1e-9);
   EXPECT_TRUE(run.step(g).flags & protocol::step_flag_crossfade);
-  const auto missing = control_over(ctl, {{"command", "status"}, {"session", 99}});
+  const auto missing = control_over(ctl, {{"command", "status"}, {"session", 99}, {"auth", "s3cret"}});
   EXPECT_EQ(missing["ok"], false);
   for (int k = 0; k < 60; ++k) run.step(g);
   EXPECT_FALSE(run.step(g).flags & protocol::step_flag_crossfade);

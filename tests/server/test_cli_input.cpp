@@ -51,14 +51,14 @@ TEST(CliInput, JsonArgumentIsTextOrAFileByPathOrAt) {
 }
 
 TEST(CliInput, DefaultSourceIsCheckedAtStart) {
-  EXPECT_NO_THROW(check_default_source({{"kind", "stokes5"}, {"H", 0.1}, {"T", 1.2}, {"ramp_periods", 2}}));
+  EXPECT_NO_THROW(check_default_source({{"kind", "stokes5"}, {"H", 0.1}, {"T", 1.2}, {"ramp_periods", 2}}, {}));
   // Valid only in deep enough water (H/d > 0.78 at 0.1 and 1 m, fine at 10 m): accepted.
-  EXPECT_NO_THROW(check_default_source({{"kind", "airy"}, {"H", 1.0}, {"T", 6.0}}));
-  EXPECT_THAT(error_of([] { check_default_source({{"kind", "airy"}, {"H", 0.1}}); }),
+  EXPECT_NO_THROW(check_default_source({{"kind", "airy"}, {"H", 1.0}, {"T", 6.0}}, {}));
+  EXPECT_THAT(error_of([] { check_default_source({{"kind", "airy"}, {"H", 0.1}}, {}); }),
               HasSubstr("--source.T: missing required key (checked in still water 0.1 to 100 m deep)"));
-  EXPECT_THAT(error_of([] { check_default_source({{"kind", "stoke5"}, {"H", 0.1}, {"T", 1.2}}); }),
+  EXPECT_THAT(error_of([] { check_default_source({{"kind", "stoke5"}, {"H", 0.1}, {"T", 1.2}}, {}); }),
               HasSubstr("--source.kind: unknown wave-source kind \"stoke5\""));
-  EXPECT_THAT(error_of([] { check_default_source({{"kind", "airy"}, {"H", 0.1}, {"T", 1.2}, {"depth", 1.0}}); }),
+  EXPECT_THAT(error_of([] { check_default_source({{"kind", "airy"}, {"H", 0.1}, {"T", 1.2}, {"depth", 1.0}}, {}); }),
               HasSubstr("--source.depth: not allowed"));
 }
 

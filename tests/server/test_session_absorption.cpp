@@ -137,7 +137,7 @@ TEST(SessionAbsorption, NaNReadingIsSkippedInfinityIsRejected) {
   EXPECT_EQ(a.flags & protocol::step_flag_absorption, 0u);
   EXPECT_EQ(a.values.u_in, p.values.u_in);
   EXPECT_EQ(a.values.u_out, p.values.u_out);
-  const auto status = absorbing.logic.local_control({{"command", "status"}});
+  const auto status = absorbing.logic.local_control({{"command", "status"}}).reply;
   EXPECT_EQ(status["absorption"]["skipped_non_finite"], 2);
   auto req = absorbing.request({std::numeric_limits<double>::infinity(), 0.0});
   EXPECT_THAT(error_of(feed(absorbing.logic, req), ErrorCode::non_finite),

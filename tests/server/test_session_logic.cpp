@@ -19,10 +19,22 @@ using protocol::ErrorCode;
 using protocol::MessageType;
 using ::testing::HasSubstr;
 
+constexpr const char* kSecret = "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef";
+
 SessionConfig config() {
   SessionConfig c;
   c.default_source = airy();
+  c.control_secret = kSecret;
   return c;
+}
+
+void expect_error_frame(const Outcome& o, ErrorCode code, const char* text) {
+  const Reply r = only_frame(o);
+  ASSERT_EQ(r.type, MessageType::error);
+  const auto e = protocol::decode_error(r.payload);
+  EXPECT_EQ(e.code, code) << e.message;
+  EXPECT_THAT(e.message, HasSubstr(text));
+  EXPECT_EQ(o.after, After::close);
 }
 
 class SessionLogicTest : public ::testing::Test {
@@ -90,13 +102,59 @@ TEST_F(SessionLogicTest, StepBeforeHelloIsBadState) {
 TEST(SessionLogicControl, StatusBeforeHelloIsAnsweredByTheBroker) {
   SessionConfig c = config();
   c.broker_control = [](const nlohmann::json& body) {
-    return nlohmann::json{{"command", body["command"]}, {"ok", true}, {"open_sessions", 3}};
+    return ControlJob{{{"command", body["command"]}, {"ok", true}, {"open_sessions", 3}}};
   };
   SessionLogic logic(4, c);
-  const Reply r = only_frame(feed(logic, protocol::Control{{{"command", "status"}}}));
+  const Reply r = only_frame(feed(logic, protocol::Control{{{"command", "status"}, {"auth", kSecret}}}));
   ASSERT_EQ(r.type, MessageType::control_reply);
   EXPECT_EQ(protocol::decode_control_reply(r.payload).body["open_sessions"], 3);
   EXPECT_FALSE(logic.closed());  // a control connection may go on sending controls
+}
+
+TEST(SessionLogicControl, TheListShutdownAndOtherSessionsNeedTheSecret) {
+  int asked = 0;
+  SessionConfig c = config();
+  c.broker_control = [&asked](const nlohmann::json& body) {
+    ++asked;
+    return ControlJob{{{"command", body["command"]}, {"ok", true}}};
+  };
+  const std::vector<nlohmann::json> privileged = {
+      {{"command", "status"}},
+      {{"command", "status"}, {"session", 1}},
+      {{"command", "swap_source"}, {"session", 1}, {"source", airy()}},
+      {{"command", "shutdown"}}};
+  for (const auto& body : privileged) {
+    for (const auto& auth : {nlohmann::json(), nlohmann::json("wrong"), nlohmann::json(std::string(kSecret) + "0")}) {
+      SessionLogic logic(4, c);
+      nlohmann::json sent = body;
+      if (!auth.is_null()) sent["auth"] = auth;
+      expect_error_frame(feed(logic, protocol::Control{sent}), ErrorCode::unauthorized, "control secret");
+      EXPECT_TRUE(logic.closed()) << sent.dump();
+    }
+  }
+  EXPECT_EQ(asked, 0);  // nothing reached the broker
+  SessionLogic logic(4, c);
+  const Reply r = only_frame(feed(logic, protocol::Control{{{"command", "status"}, {"session", 1}, {"auth", kSecret}}}));
+  EXPECT_EQ(protocol::decode_control_reply(r.payload).body["ok"], true);
+  EXPECT_EQ(asked, 1);
+}
+
+TEST(SessionLogicControl, WithoutASecretConfiguredNoPrivilegedControlPasses) {
+  SessionConfig c = config();
+  c.control_secret.clear();
+  SessionLogic logic(4, c);
+  expect_error_frame(feed(logic, protocol::Control{{{"command", "shutdown"}, {"auth", ""}}}), ErrorCode::unauthorized, "secret");
+}
+
+TEST_F(SessionLogicTest, ASessionControlsItsOwnSourceWithoutTheSecret) {
+  start();
+  step(0);
+  const Reply s = only_frame(feed(logic, protocol::Control{{{"command", "status"}}}));
+  EXPECT_EQ(protocol::decode_control_reply(s.payload).body["session_id"], 1);
+  const Reply own = only_frame(feed(logic, protocol::Control{{{"command", "swap_source"}, {"session", 1}, {"source", airy(0.05, 2.0)}}}));
+  EXPECT_EQ(protocol::decode_control_reply(own.payload).body["ok"], true);
+  // Its own shutdown is not its own session's business alone: the secret is needed.
+  expect_error(feed(logic, protocol::Control{{{"command", "shutdown"}}}), ErrorCode::unauthorized, "secret");
 }
 
 TEST(SessionLogicControl, SwapWithoutHelloOrTargetIsRefusedAndTheConnectionStays) {
@@ -409,7 +467,7 @@ TEST_F(SessionLogicTest, RejectedSwapKeepsTheSessionAndTheSource) {
 
 TEST_F(SessionLogicTest, ShutdownCommandAsksTheBrokerToStop) {
   start();
-  const auto o = feed(logic, protocol::Control{{{"command", "shutdown"}}});
+  const auto o = feed(logic, protocol::Control{{{"command", "shutdown"}, {"auth", kSecret}}});
   EXPECT_EQ(o.after, After::shutdown_broker);
   // The requester gets its control_reply, then its bye, like every other session.
   ASSERT_EQ(o.frames.size(), 2u);

@@ -578,7 +578,7 @@ TEST(FnpfRecordFile, HoldsEtaEverywhereAtEveryRecordedStepAndRefusesAnUnwritable
     make_source(spec, 0.4, 9.81);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("source.record: cannot create the FNPF record"));
+    EXPECT_THAT(e.what(), HasSubstr("source.record.file: \"/no/such/dir/x.h5\": cannot create: no such file"));
   }
 }
 

@@ -138,7 +138,7 @@ TEST_F(TimeSeriesReader, WhitespaceNoHeaderScaleAndOffset) {
   ASSERT_EQ(s.problems.missing_cells.size(), 1u);
   EXPECT_EQ(s.problems.missing_cells[0].line, 3u);
   EXPECT_EQ(s.problems.missing_cells[0].text, "NaN");
-  EXPECT_THAT(s.problems.summary(), HasSubstr("line 3 t=5.2 s \"NaN\""));
+  EXPECT_THAT(s.problems.summary(), HasSubstr("line 3 t=5.2 s)"));
 }
 
 TEST_F(TimeSeriesReader, DecreasingTimeIsRefusedWithItsLine) {
@@ -171,7 +171,7 @@ TEST_F(TimeSeriesReader, BadInputNamesFileLineAndColumns) {
   EXPECT_THAT(error_of([&] { read_text_series(a, cols(std::size_t{0}, std::size_t{1})); }),
               HasSubstr("i.csv:3: column 1 holds \"abc\", which is not a number"));
   EXPECT_THAT(error_of([&] { read_text_series(a, cols(std::size_t{0}, std::string("WG9"))); }),
-              HasSubstr("no signal column named \"WG9\" in the header (columns: t, eta)"));
+              HasSubstr("no signal column named \"WG9\" among the header's 2 names"));
   EXPECT_THAT(error_of([&] { read_text_series(a, cols(std::size_t{0}, std::size_t{4})); }),
               HasSubstr("signal column 4 does not exist"));
   const auto b = write("j.csv", "0,1\n,2\n");
@@ -409,13 +409,13 @@ TEST_F(ReplaySpec, ARecordWithNaNCellsAndGapsIsWarnedAboutWithCountsAndFirstPlac
   const std::string file = write("wg.csv", text);
   const nlohmann::json spec = {
       {"kind", "replay"}, {"file", file}, {"column", "wg"}, {"scale", 0.01}, {"x_gauge", 0.0}};
-  const auto d = make_replay(JsonFields(spec, "source"), 0.4, kG)->describe();
+  const auto d = make_replay(JsonFields(spec, "source"), 0.4, kG, {})->describe();
   EXPECT_EQ(d["problems"]["missing_cells"], 2);
   EXPECT_EQ(d["problems"]["gaps"], 1);
   const auto warnings = validity_warnings(d);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], HasSubstr("the replayed record is not clean"));
-  EXPECT_THAT(warnings[0], HasSubstr("2 missing/NaN cells, rows dropped (line 102 t=2 s \"NaN\""));
+  EXPECT_THAT(warnings[0], HasSubstr("2 missing/NaN cells, rows dropped (line 102 t=2 s; line 692 t=14 s)"));
   EXPECT_THAT(warnings[0], HasSubstr("1 gaps (step > 1.5 x median), bridged linearly (line 402 7.98-8.2 s)"));
 }
 
@@ -429,7 +429,7 @@ TEST_F(ReplaySpec, BuildsFromAFileAndRejectsBadKeys) {
   const std::string file = write("wg.csv", text);
   const nlohmann::json spec = {
       {"kind", "replay"}, {"file", file}, {"column", "wg"}, {"scale", 0.01}, {"x_gauge", 0.0}};
-  const auto s = make_replay(JsonFields(spec, "source"), 0.4, kG);
+  const auto s = make_replay(JsonFields(spec, "source"), 0.4, kG, {});
   const auto d = s->describe();
   EXPECT_EQ(d["kind"], "replay");
   EXPECT_EQ(d["input"], "eta");
@@ -443,7 +443,7 @@ TEST_F(ReplaySpec, BuildsFromAFileAndRejectsBadKeys) {
   auto message = [&](nlohmann::json change) {
     nlohmann::json bad = spec;
     bad.merge_patch(change);
-    return error_of([&] { make_replay(JsonFields(bad, "source"), 0.4, kG); });
+    return error_of([&] { make_replay(JsonFields(bad, "source"), 0.4, kG, {}); });
   };
   EXPECT_THAT(message({{"colour", 1}}), HasSubstr("source.colour: unknown key"));
   EXPECT_THAT(message({{"x_gauge", nullptr}}), HasSubstr("source.x_gauge: missing"));
@@ -454,7 +454,7 @@ TEST_F(ReplaySpec, BuildsFromAFileAndRejectsBadKeys) {
   EXPECT_THAT(message({{"paddle_column", 1}}), HasSubstr("not both"));
   EXPECT_THAT(message({{"column", "eta"}}), HasSubstr("source.file: " + file));
   EXPECT_THAT(message({{"file", "/nonexistent/wg.csv"}}),
-              HasSubstr("/nonexistent/wg.csv: cannot open"));
+              HasSubstr("source.file: \"/nonexistent/wg.csv\": cannot open for reading: no such file"));
   EXPECT_THAT(message({{"scale", 1.0}}), HasSubstr("below the bed"));  // cm read as m
   EXPECT_THAT(message({{"format", "xls"}}), HasSubstr("source.format"));
   EXPECT_THAT(message({{"dataset", "eta"}}), HasSubstr("HDF5 files only"));
@@ -525,7 +525,7 @@ TEST(ReplayCiemito, ReconstructsGauge2FromGauge1) {
                                {"time_column", "time_EXP"},
                                {"column", "WG1_EXP"},
                                {"x_gauge", x1}};
-  const auto replay = make_replay(JsonFields(spec, "source"), d, kG);
+  const auto replay = make_replay(JsonFields(spec, "source"), d, kG, {});
   const auto gauge = [&](const char* name) {
     return read_text_series(file, cols(std::string("time_EXP"), std::string(name)));
   };
@@ -558,7 +558,7 @@ TEST(ReplayCiemito, PaddleModeImposesTheDisplacementsDerivative) {
   REQUIRE_CIEMITO(dir);
   const std::string file = (dir / "CaseWavemaker2D_Piston_Movement.dat").string();
   const nlohmann::json spec = {{"kind", "replay"}, {"file", file}, {"paddle_column", 1}};
-  const auto paddle = make_replay(JsonFields(spec, "source"), 0.31, kG);
+  const auto paddle = make_replay(JsonFields(spec, "source"), 0.31, kG, {});
   const auto x = read_text_series(file, cols(std::size_t{0}, std::size_t{1}));
   ASSERT_EQ(x.t.size(), 1826u);  // SOURCE.txt
   const double dt = 0.025;       // [s]
@@ -583,7 +583,7 @@ TEST(ReplayCiemito, PaddleModeImposesTheDisplacementsDerivative) {
   EXPECT_THAT(paddle->describe()["note"].get<std::string>(), HasSubstr("eta = 0"));
   nlohmann::json bad = spec;
   bad["x_gauge"] = 1.0;
-  EXPECT_THAT(error_of([&] { make_replay(JsonFields(bad, "source"), 0.31, kG); }),
+  EXPECT_THAT(error_of([&] { make_replay(JsonFields(bad, "source"), 0.31, kG, {}); }),
               HasSubstr("source.x_gauge: has no meaning in paddle mode"));
 }
 

@@ -153,7 +153,8 @@ void read_zones(const JsonFields& f, FnpfSettings& s) {
 
 // The generation zone's target source: over a flat bed at the scene's depth, with the flume's
 // current. Null without a generation zone.
-WaveSourcePtr read_target(const JsonFields& f, const FnpfSettings& s, double depth, double g) {
+WaveSourcePtr read_target(const JsonFields& f, const FnpfSettings& s, double depth, double g,
+                          const SourcePolicy& policy) {
   if (f.has("target") != f.has("generation")) {
     f.fail(f.has("target") ? "target" : "generation",
            "a generation zone and a target source go together: give both or neither");
@@ -170,7 +171,7 @@ WaveSourcePtr read_target(const JsonFields& f, const FnpfSettings& s, double dep
   if (!flat) f.fail("generation", "the bed must be flat at the scene's depth over the generation zone");
   const nlohmann::json& ts = f.object("target");
   if (ts.contains("kind") && ts["kind"] == "fnpf") f.fail("target", "cannot itself be \"fnpf\"");
-  WaveSourcePtr target = make_source(ts, depth, g, f.path("target"));
+  WaveSourcePtr target = make_source(ts, depth, g, f.path("target"), policy);
   const nlohmann::json target_desc = target->describe();
   const double target_current =
       target_desc.contains("current_value") && target_desc["current_value"].is_number()
@@ -251,7 +252,7 @@ nlohmann::json describe_settings(const FnpfSettings& s, int order, double depth,
 
 }  // namespace
 
-WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
+WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g, const SourcePolicy& policy) {
   f.only({"kind", "depth", "length", "x0", "dx", "nx", "levels", "clustering", "order", "dt",
           "courant", "bathymetry", "generation", "absorption", "target", "ramp", "linear",
           "solver", "smoothing", "breaking", "record", "current", "max_catch_up"});
@@ -273,7 +274,7 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
   s.smoothing = read_smoothing(f);
   s.breaking = read_breaking(f);
   read_zones(f, s);
-  WaveSourcePtr target = read_target(f, s, depth, g);
+  WaveSourcePtr target = read_target(f, s, depth, g, policy);
   read_time_step(f, s, target.get(), g);
   nlohmann::json desc = describe_settings(s, order, depth, target.get());
   std::string record_file;
@@ -285,14 +286,21 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g) {
     record_every = integer_in(r, "every", 1, 1, 1000000);
     desc["record"] = {{"file", record_file}, {"every", record_every}};
   }
-  const double max_catch_up = f.number_or("max_catch_up", 600.0);
+  const double max_catch_up = f.number_or("max_catch_up", policy.max_catch_up);
   if (!(max_catch_up > 0.0)) f.fail("max_catch_up", "must be positive [s]");
+  if (max_catch_up > policy.max_catch_up) {
+    f.fail("max_catch_up", number_text(max_catch_up) + " s is more than the " +
+                               number_text(policy.max_catch_up) + " s this broker allows (its --max-catch-up)");
+  }
   desc["max_catch_up"] = max_catch_up;
   auto source = std::make_unique<FnpfSource>(std::move(s), std::move(target), depth, std::move(desc),
                                              max_catch_up);
   if (!record_file.empty()) {
     try {
-      source->record_to(record_file, record_every);
+      const OpenedFile file = create_for_writing(policy.files, record_file, f.path("record.file"));
+      source->record_to(file.path(), record_every);
+    } catch (const InputError&) {
+      throw;
     } catch (const std::runtime_error& e) {
       f.fail("record", e.what());
     }
