@@ -65,7 +65,8 @@ std::string default_secret_path(std::uint16_t port) {
   if (const char* home = std::getenv("HOME"); home && *home && std::filesystem::is_directory(home)) {
     return std::string(home) + "/.wavebroker/" + name;
   }
-  throw InputError("control secret: neither XDG_RUNTIME_DIR nor HOME names a directory; give --secret-file");
+  // write_secret_file creates it 0700 and refuses it when someone else made it first.
+  return "/tmp/wavebroker-" + std::to_string(::geteuid()) + "/" + name;
 }
 
 void write_secret_file(const std::string& path, const std::string& secret) {

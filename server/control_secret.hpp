@@ -11,8 +11,8 @@ namespace wavebroker::server {
 /// 64 hex digits from the kernel's random source (getrandom); throws std::runtime_error.
 std::string new_control_secret();
 
-/// $XDG_RUNTIME_DIR/wavebroker/port-PORT.secret, else $HOME/.wavebroker/port-PORT.secret;
-/// throws InputError when neither variable names a directory.
+/// $XDG_RUNTIME_DIR/wavebroker/port-PORT.secret, else $HOME/.wavebroker/port-PORT.secret, else
+/// /tmp/wavebroker-UID/port-PORT.secret.
 std::string default_secret_path(std::uint16_t port);
 
 /// Writes `secret` to `path` with mode 0600 (through a new file renamed over it), creating its

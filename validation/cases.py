@@ -171,7 +171,7 @@ def build(run: RunSpec) -> tuple[dict, dict]:
 
 def with_run_dir(value, run_dir) -> object:
     """value with "{run_dir}" in every string replaced by the run's directory (a source that
-    records into the run's folder: "record": {"file": "{run_dir}/fnpf_eta.h5"})."""
+    names a file of the run's folder)."""
     if isinstance(value, dict):
         return {k: with_run_dir(v, run_dir) for k, v in value.items()}
     if isinstance(value, list):

@@ -60,7 +60,9 @@ def _start_broker(d: Path) -> tuple[subprocess.Popen, int]:
     port_file.unlink(missing_ok=True)
     broker = subprocess.Popen(
         [str(paths.broker_exe()), "--port", "0", "--port-file", str(port_file),
-         "--record", str(d / "broker.h5"), "--log-level", "info"],
+         "--record", str(d / "broker.h5"), "--log-level", "info",
+         # the run's folder takes what a source records (an fnpf source's "record" file)
+         "--output-dir", str(d), "--secret-file", str(d / "control.secret")],
         stdout=open(d / "broker.log", "w"), stderr=subprocess.STDOUT)
     deadline = time.monotonic() + 20.0
     while time.monotonic() < deadline:
