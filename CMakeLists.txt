@@ -11,7 +11,7 @@ endif()
 option(WAVEBROKER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WAVEBROKER_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(WAVEBROKER_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-option(WAVEBROKER_PROTOCOL_ONLY "Build only the protocol library (used by the fuzz build)" OFF)
+option(WAVEBROKER_PROTOCOL_ONLY "Build only the protocol library" OFF)
 
 # Warnings on, for every target of ours.
 add_compile_options(-Wall -Wextra -Wpedantic)

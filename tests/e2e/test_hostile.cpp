@@ -258,9 +258,18 @@ TEST_F(Hostile, ReplayOfAFifoNeitherBlocksNorIsRead) {
 TEST_F(Hostile, AFileOutsideTheDataDirCannotBeToldFromAMissingOne) {
   start();
   GoodSession good(port);
-  const auto missing = hello_error(replay_spec("no_such_file.csv"));
-  EXPECT_EQ(missing.code, ErrorCode::bad_source);
-  EXPECT_THAT(missing.message, HasSubstr("cannot be read beneath the broker's --data-dir: no such file"));
+  std::ofstream(dir / "outside.csv") << wave_csv();
+  fs::create_symlink(dir / "outside.csv", data / "to_existing.csv");
+  fs::create_symlink(dir / "missing.csv", data / "to_missing.csv");
+  auto answer = [&](const std::string& name, const std::string& as) {
+    std::string m = hello_error(replay_spec(name)).message;
+    for (auto at = m.find(name); at != std::string::npos; at = m.find(name)) m.replace(at, name.size(), as);
+    return m;
+  };
+  EXPECT_EQ(answer("../outside.csv", "NAME"), answer("../missing.csv", "NAME"));
+  EXPECT_EQ(answer((dir / "outside.csv").string(), "NAME"), answer((dir / "missing.csv").string(), "NAME"));
+  EXPECT_EQ(answer("to_existing.csv", "NAME"), answer("to_missing.csv", "NAME"));
+  EXPECT_THAT(answer("no_such_file.csv", "NAME"), HasSubstr("cannot be read beneath the broker's --data-dir: no such file"));
   good.expect_unharmed();
 }
 
