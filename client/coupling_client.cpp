@@ -7,9 +7,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 #include "common/format.hpp"
 #include "protocol/frame.hpp"
@@ -57,6 +60,22 @@ void CouplingClient::close_socket() {
 const protocol::Welcome& CouplingClient::connect(const protocol::Scene& scene,
                                                  const nlohmann::json& source) {
   if (fd_ >= 0) throw CouplingError("connect: already connected (one session per CouplingClient)");
+  open_socket();
+  scene_ = scene;
+  source_ = source;
+  protocol::Hello hello{protocol::kProtocolVersion, options_.client_name, scene, source};
+  send(protocol::frame(hello));
+  const Received r = receive();
+  if (r.header.type != MessageType::welcome) unexpected(r, "welcome");
+  welcome_ = decoded([&] { return protocol::decode_welcome(r.payload); });
+  step_ = 0;
+  t_ = scene.t_start;
+  t_carry_ = 0.0;
+  sent_.clear();
+  return welcome_;
+}
+
+void CouplingClient::open_socket() {
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
@@ -74,6 +93,12 @@ const protocol::Welcome& CouplingClient::connect(const protocol::Scene& scene,
     ::setsockopt(fd_, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
     const int one = 1;
     ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    // A broker whose host vanished is noticed within 10 + 3 x 5 s even between replies.
+    const int idle = 10, interval = 5, count = 3;
+    ::setsockopt(fd_, SOL_SOCKET, SO_KEEPALIVE, &one, sizeof one);
+    ::setsockopt(fd_, IPPROTO_TCP, TCP_KEEPIDLE, &idle, sizeof idle);
+    ::setsockopt(fd_, IPPROTO_TCP, TCP_KEEPINTVL, &interval, sizeof interval);
+    ::setsockopt(fd_, IPPROTO_TCP, TCP_KEEPCNT, &count, sizeof count);
     if (::connect(fd_, a->ai_addr, a->ai_addrlen) != 0) {
       last_error = errno == EINPROGRESS || errno == EAGAIN
                        ? "no answer within " + number_text(options_.timeout) + " s"
@@ -84,18 +109,8 @@ const protocol::Welcome& CouplingClient::connect(const protocol::Scene& scene,
   ::freeaddrinfo(found);
   if (fd_ < 0) {
     throw CouplingError("cannot connect to the broker at " + options_.host + ":" + port + ": " +
-                        last_error + " (is wavebroker running?)");
+                        last_error + " (is wavebroker running?)", std::nullopt, true);
   }
-  scene_ = scene;
-  protocol::Hello hello{protocol::kProtocolVersion, options_.client_name, scene, source};
-  send(protocol::frame(hello));
-  const Received r = receive();
-  if (r.header.type != MessageType::welcome) unexpected(r, "welcome");
-  welcome_ = decoded([&] { return protocol::decode_welcome(r.payload); });
-  step_ = 0;
-  t_ = scene.t_start;
-  t_carry_ = 0.0;
-  return welcome_;
 }
 
 const protocol::StepReply& CouplingClient::step(std::span<const double> eta_gauge,
@@ -107,10 +122,17 @@ const protocol::StepReply& CouplingClient::step(std::span<const double> eta_gaug
   req.dt = dt > 0.0 ? dt : scene_.dt_coupling;
   req.eta_gauge.assign(eta_gauge.begin(), eta_gauge.end());
   req.eta_two_way.assign(eta_two_way.begin(), eta_two_way.end());
-  send(protocol::frame(req));
-  const Received r = receive();
-  if (r.header.type != MessageType::step_reply) unexpected(r, "step_reply");
-  reply_ = decoded([&] { return protocol::decode_step_reply(r.payload); });
+  for (int resumed = 0;; ++resumed) {
+    try {
+      exchange(req);
+      break;
+    } catch (const CouplingError& e) {
+      if (!e.broker_lost() || !(options_.reconnect_for > 0.0) || resumed == 10) throw;
+      resume(e.what());  // sends again what the broker's record lost; then this request again
+    }
+  }
+  sent_.push_back(req);
+  if (sent_.size() > options_.resume_window) sent_.pop_front();
   const auto& v = reply_.values;
   if (reply_.step != req.step) {
     throw CouplingError("step_reply for step " + std::to_string(reply_.step) + ", expected " +
@@ -134,6 +156,81 @@ const protocol::StepReply& CouplingClient::step(std::span<const double> eta_gaug
   t_carry_ = (sum - t_) - y;
   t_ = sum;
   return reply_;
+}
+
+void CouplingClient::exchange(const protocol::StepRequest& req) {
+  send(protocol::frame(req));
+  const Received r = receive();
+  if (r.header.type != MessageType::step_reply) unexpected(r, "step_reply");
+  reply_ = decoded([&] { return protocol::decode_step_reply(r.payload); });
+}
+
+void CouplingClient::resume(const std::string& why) {
+  using Clock = std::chrono::steady_clock;
+  const auto give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(options_.reconnect_for));
+  double wait = 0.2;
+  for (int attempt = 1;; ++attempt) {
+    close_socket();
+    try {
+      take_up();
+      ++resumes_;
+      if (options_.on_reconnect) {
+        options_.on_reconnect("took session " + std::to_string(welcome_.session_id) + " up again at step " +
+                              std::to_string(*welcome_.resume_from) + " after " + why);
+      }
+      return;
+    } catch (const CouplingError& e) {
+      if (!e.broker_lost()) {
+        close_socket();
+        throw CouplingError("the broker came back but did not take the session up (" + std::string(e.what()) +
+                            "); it had been lost: " + why, e.code());
+      }
+      if (Clock::now() + std::chrono::duration<double>(wait) > give_up) {
+        throw CouplingError("the broker was lost (" + why + ") and did not come back within " +
+                            number_text(options_.reconnect_for) + " s; last try: " + e.what(), e.code(), true);
+      }
+      if (options_.on_reconnect) {
+        options_.on_reconnect("broker lost (" + why + "); try " + std::to_string(attempt) + " failed (" +
+                              e.what() + "), again in " + number_text(wait) + " s");
+      }
+      std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+      wait = std::min(2.0 * wait, 5.0);
+    }
+  }
+}
+
+// One try: hello with resume, then the requests from the broker's resume_from on, the last being
+// the one the lost connection did not answer.
+void CouplingClient::take_up() {
+  open_socket();
+  protocol::Hello hello{protocol::kProtocolVersion, options_.client_name, scene_, source_,
+                        protocol::Resume{welcome_.session_id, welcome_.resume_token, step_}};
+  send(protocol::frame(hello));
+  // The broker serves the session's recorded steps again before it answers: allow it the time.
+  const timeval longer = to_timeval(std::max(options_.timeout, options_.reconnect_for));
+  ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &longer, sizeof longer);
+  const Received r = receive();
+  const timeval usual = to_timeval(options_.timeout);
+  ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &usual, sizeof usual);
+  if (r.header.type != MessageType::welcome) unexpected(r, "welcome");
+  const protocol::Welcome w = decoded([&] { return protocol::decode_welcome(r.payload); });
+  if (!w.resume_from || *w.resume_from > step_) {
+    throw CouplingError("the broker's welcome to a resume says no step to go on from");
+  }
+  const std::uint64_t kept_from = step_ - sent_.size();
+  if (*w.resume_from < kept_from) {
+    throw CouplingError("the broker's record ends before step " + std::to_string(*w.resume_from) +
+                        ", and this client keeps the requests from step " + std::to_string(kept_from) +
+                        " only (raise resume_window)");
+  }
+  welcome_ = w;
+  for (std::uint64_t k = *w.resume_from; k < step_; ++k) {
+    const protocol::StepRequest& again = sent_[static_cast<std::size_t>(k - kept_from)];
+    send(protocol::frame(again));
+    const Received a = receive();
+    if (a.header.type != MessageType::step_reply) unexpected(a, "step_reply");
+  }
 }
 
 nlohmann::json CouplingClient::control(const nlohmann::json& body) {
@@ -163,7 +260,7 @@ void CouplingClient::send(const protocol::Bytes& frame) {
                                             number_text(options_.timeout) + " s"
                                       : errno_text();
       close_socket();
-      throw CouplingError("sending to the broker failed: " + why);
+      throw CouplingError("sending to the broker failed: " + why, std::nullopt, true);
     }
     sent += static_cast<std::size_t>(n);
   }
@@ -177,7 +274,8 @@ CouplingClient::Received CouplingClient::receive() {
       if (n < 0 && errno == EINTR) continue;
       if (n == 0) {
         close_socket();
-        throw CouplingError(std::string("the broker closed the connection while we waited for ") + what);
+        throw CouplingError(std::string("the broker closed the connection while we waited for ") + what,
+                            std::nullopt, true);
       }
       if (n < 0) {
         const bool timeout = errno == EAGAIN || errno == EWOULDBLOCK;
@@ -185,7 +283,8 @@ CouplingClient::Received CouplingClient::receive() {
         close_socket();
         throw CouplingError(timeout ? "no answer from the broker within " +
                                           number_text(options_.timeout) + " s"
-                                    : "receiving from the broker failed: " + why);
+                                    : "receiving from the broker failed: " + why,
+                            std::nullopt, true);
       }
       got += static_cast<std::size_t>(n);
     }

@@ -12,8 +12,17 @@
 //   c.bye();
 // Every failure throws CouplingError: connection refused or lost, timeout, an error frame from the
 // broker (code() gives its ErrorCode), a malformed or inconsistent reply.
+//
+// With reconnect_for > 0 a step that finds the broker gone (the connection lost, or the broker's
+// bye "shutdown") does not fail at once: the client connects again with back-off (0.2 s doubling
+// to 5 s) for up to reconnect_for seconds, takes its session up again (hello.resume, PROTOCOL.md
+// §8 "Resuming": the broker must have been restarted with --resume), sends again the steps the
+// broker's record had not kept (it keeps the last resume_window requests for that) and goes on.
+// The caller sees one slower step.
 
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -35,18 +44,25 @@ struct ClientOptions {
   double timeout = 30.0;  ///< [s] for connect and for each reply, in (0, kMaxTimeout]
   std::string client_name = "sph_client";
   std::uint32_t max_payload = 64u << 20;  ///< largest reply accepted [bytes] (broker's own maximum)
+  double reconnect_for = 0.0;        ///< [s] to get a lost broker back and resume (0: fail at once)
+  std::size_t resume_window = 20000;  ///< step requests kept to send again after a resume
+  /// Told of each reconnection attempt and resume (may be empty).
+  std::function<void(const std::string&)> on_reconnect;
 };
 
 class CouplingError : public std::runtime_error {
  public:
   explicit CouplingError(const std::string& message,
-                         std::optional<protocol::ErrorCode> code = std::nullopt)
-      : std::runtime_error(message), code_(code) {}
+                         std::optional<protocol::ErrorCode> code = std::nullopt, bool lost = false)
+      : std::runtime_error(message), code_(code), lost_(lost) {}
   /// The broker's error code when the broker sent an error frame.
   std::optional<protocol::ErrorCode> code() const { return code_; }
+  /// The broker went away (connection refused, lost or silent, or its bye "shutdown").
+  bool broker_lost() const { return lost_; }
 
  private:
   std::optional<protocol::ErrorCode> code_;
+  bool lost_ = false;
 };
 
 class CouplingClient {
@@ -68,13 +84,19 @@ class CouplingClient {
   /// Orderly end: bye, then wait for the broker's bye.
   void bye(const std::string& reason = "done");
 
-  /// The welcome of connect() (session id, source, the values at t_start).
+  /// The welcome of connect() (session id, source, the values at t_start), or of the last resume.
   const protocol::Welcome& welcome() const { return welcome_; }
   double time() const { return t_; }
   std::uint64_t next_step() const { return step_; }
   const protocol::Scene& scene() const { return scene_; }
+  /// How many times the session was taken up again after the broker was lost.
+  int resumes() const { return resumes_; }
 
  private:
+  void open_socket();
+  void exchange(const protocol::StepRequest& req);
+  void resume(const std::string& why);
+  void take_up();
   void send(const protocol::Bytes& frame);
   struct Received {
     protocol::FrameHeader header;
@@ -89,6 +111,9 @@ class CouplingClient {
   protocol::Scene scene_;
   protocol::Welcome welcome_;
   protocol::StepReply reply_;
+  nlohmann::json source_;                  ///< the hello's spec, sent again on a resume
+  std::deque<protocol::StepRequest> sent_;  ///< the last resume_window requests
+  int resumes_ = 0;
   std::uint64_t step_ = 0;
   double t_ = 0.0;
   double t_carry_ = 0.0;  ///< Kahan compensation of t_

@@ -153,6 +153,10 @@ Bytes encode(const Hello& m) {
             {"client_name", m.client_name},
             {"scene", scene_json(m.scene)}};
   if (!m.source.is_null()) j["source"] = m.source;
+  if (m.resume) {
+    j["resume"] = {{"session_id", m.resume->session_id}, {"token", m.resume->token},
+                   {"next_step", m.resume->next_step}};
+  }
   return dump_json_payload(j);
 }
 
@@ -168,10 +172,16 @@ Hello decode_hello(ByteSpan payload) {
   }
   return json_payload([&] {
     JsonFields f(j, "hello");
-    f.only({"protocol_version", "client_name", "scene", "source"});
+    f.only({"protocol_version", "client_name", "scene", "source", "resume"});
     m.client_name = bounded_string(f, "client_name", kMaxClientName);
     m.scene = scene_from(f.object("scene"));
     if (f.has("source")) m.source = f.object("source");
+    if (f.has("resume")) {
+      const JsonFields r(f.object("resume"), f.path("resume"));
+      r.only({"session_id", "token", "next_step"});
+      m.resume = Resume{r.unsigned_integer("session_id"), bounded_string(r, "token", kMaxAuth),
+                        r.unsigned_integer("next_step")};
+    }
     return m;
   });
 }
@@ -185,6 +195,8 @@ Bytes encode(const Welcome& m) {
             {"source", m.source},
             {"initial", values_json(m.initial)}};
   if (m.period) j["period"] = *m.period;
+  if (!m.resume_token.empty()) j["resume_token"] = m.resume_token;
+  if (m.resume_from) j["resume_from"] = *m.resume_from;
   return dump_json_payload(j);
 }
 
@@ -199,6 +211,8 @@ Welcome decode_welcome(ByteSpan payload) {
     m.source = f.object("source");
     m.initial = values_from(f.object("initial"), "welcome.initial");
     if (f.has("period")) m.period = f.number("period");
+    m.resume_token = f.string_or("resume_token", "");
+    if (f.has("resume_from")) m.resume_from = f.unsigned_integer("resume_from");
     return m;
   });
 }

@@ -51,11 +51,20 @@ struct Scene {
   std::optional<TwoWaySettings> two_way;  ///< absent: one-way (two_way_x, if any, only recorded)
 };
 
+/// A hello that takes up a session a broker restarted with --resume still knows (PROTOCOL.md §8,
+/// "Resuming").
+struct Resume {
+  std::uint64_t session_id = 0;
+  std::string token;           ///< welcome.resume_token of the session's first welcome
+  std::uint64_t next_step = 0;  ///< the step the client sends next
+};
+
 struct Hello {
   std::uint16_t protocol_version = 0;
   std::string client_name;
   Scene scene;
   nlohmann::json source;  ///< wave-source spec; null means "the broker's default"
+  std::optional<Resume> resume = {};
 };
 
 /// Boundary values at one instant: what the SPH solver imposes at its buffers.
@@ -74,6 +83,9 @@ struct Welcome {
   nlohmann::json source;    ///< description of the source serving this session
   BoundaryValues initial;   ///< values at scene.t_start, to start the time interpolation
   std::optional<double> period;  ///< [s] the source's wave period; absent for sources without one
+  std::string resume_token = {};  ///< what a hello's resume names to take the session up again
+  std::optional<std::uint64_t> resume_from = {};  ///< answering a resume: the step the broker expects
+                                             ///< next (`initial` then holds for that step's t)
 };
 
 /// Step k: the client is at time t (= t_start + k·dt) and asks for the values at t + dt.

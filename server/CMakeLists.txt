@@ -8,6 +8,7 @@ add_library(wb_server STATIC
   session_logic.cpp
   session_control.cpp
   session_services.cpp
+  session_resume.cpp
   two_way_coupling.cpp
   scene_plan.cpp
   session.cpp
@@ -15,6 +16,7 @@ add_library(wb_server STATIC
   control_client.cpp
   cli_input.cpp
   control_secret.cpp
+  resume_record.cpp
 )
 target_include_directories(wb_server PUBLIC ${WAVEBROKER_ROOT} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(wb_server PUBLIC WAVEBROKER_VERSION="${PROJECT_VERSION}")  # kBrokerName

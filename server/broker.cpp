@@ -1,7 +1,9 @@
 #include "server/broker.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 
 #include "common/input_error.hpp"
 #include "common/log.hpp"
@@ -43,6 +45,16 @@ Broker::Broker(asio::io_context& io, BrokerOptions options)
                      (ec == asio::error::address_in_use ? " (another broker running? try --port)" : ""));
   }
   port_ = acceptor_.local_endpoint().port();
+  if (!options_.resume_path.empty()) {
+    std::error_code same_ec;
+    if (options_.resume_path == options_.record_path ||
+        std::filesystem::equivalent(options_.resume_path, options_.record_path, same_ec)) {
+      throw InputError("--resume " + options_.resume_path + ": give the new record another name (--record): "
+                       "the old one is read while the new one is written");
+    }
+    resumable_ = read_resumable(options_.resume_path);  // before a new record could replace it
+    for (const auto& [id, s] : resumable_) next_id_ = std::max(next_id_, id + 1);
+  }
   if (!options_.record_path.empty()) {
     recorder_ = std::make_unique<Recorder>(options_.record_path, options_.record_max_bytes,
                                            options_.session_record_max_bytes);
@@ -69,6 +81,11 @@ Broker::~Broker() {
 void Broker::start() {
   logger("broker")->info("listening on {}:{}{}", options_.bind, port_,
                          recorder_ ? ", recording to " + recorder_->path() : ", not recording");
+  if (!options_.resume_path.empty()) {
+    std::size_t open = 0;
+    for (const auto& [id, s] : resumable_) open += s.ended ? 0 : 1;
+    logger("broker")->info("--resume {}: {} session(s) its clients may take up", options_.resume_path, open);
+  }
   if (options_.handle_signals) {
     signals_.add(SIGINT);
     signals_.add(SIGTERM);
@@ -117,6 +134,11 @@ void Broker::accept() {
     cfg.policy.files = {false, options_.data_dirs, options_.output_dir};
     cfg.policy.max_catch_up = options_.max_catch_up;
     cfg.defer_work = true;
+    cfg.find_resumable = [this](std::uint64_t old) -> const ResumableSession* {
+      const auto it = resumable_.find(old);
+      return it == resumable_.end() || taken_.count(old) ? nullptr : &it->second;
+    };
+    cfg.take_resumable = [this](std::uint64_t old) { return taken_.insert(old).second; };
     auto session = std::make_shared<Session>(
         std::move(socket), std::make_unique<SessionLogic>(id, std::move(cfg)), options_.limits,
         [this](std::uint64_t closed_id) {

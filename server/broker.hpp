@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/recorder.hpp"
+#include "server/resume_record.hpp"
 #include "server/session.hpp"
 
 namespace wavebroker::server {
@@ -41,6 +43,7 @@ struct BrokerOptions {
   std::string control_secret;         ///< required "auth" of privileged controls (empty: none pass)
   std::uint64_t record_max_bytes = std::uint64_t{64} << 30;          ///< whole record [bytes]
   std::uint64_t session_record_max_bytes = std::uint64_t{16} << 30;  ///< one session's rows
+  std::string resume_path;            ///< a killed broker's record whose sessions may be taken up
   bool handle_signals = true;         ///< SIGINT/SIGTERM shut the broker down
   double check_window = 0.0;          ///< [s] accuracy-check window; 0: the source's period
   double check_h_over_dp = 2.0;       ///< checks compare errors with h = this x dp
@@ -79,6 +82,8 @@ class Broker {
     Slot slot = Slot::pending;
   };
   std::map<std::uint64_t, Connection> sessions_;
+  std::map<std::uint64_t, ResumableSession> resumable_;  ///< from --resume, by session id
+  std::set<std::uint64_t> taken_;                        ///< of those, the ones taken up
   std::uint64_t next_id_ = 1;
   std::uint16_t port_ = 0;
   bool stopping_ = false;

@@ -24,6 +24,10 @@ void write_secret_file(const std::string& path, const std::string& secret);
 /// Throws InputError naming the path.
 std::string read_secret_file(const std::string& path);
 
+/// Whether `given` equals `secret` (not empty), compared in a time that does not depend on where
+/// they differ.
+bool same_secret(const std::string& given, const std::string& secret);
+
 /// Removes the file if it still holds `secret` (another broker may have replaced it).
 void remove_secret_file(const std::string& path, const std::string& secret);
 

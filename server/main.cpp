@@ -210,6 +210,9 @@ void add_serve_options(CLI::App& app, ServeArgs& a) {
   app.add_option("--session-record-max-bytes", opt.session_record_max_bytes,
                  "bytes of step rows one session may take in the record")
       ->check(CLI::Range(std::uint64_t{1} << 20, std::uint64_t{1} << 50))->capture_default_str();
+  app.add_option("--resume", opt.resume_path,
+                 "the record of a broker that was killed: its clients may take their sessions up "
+                 "again (hello.resume), continuing where the record ends; needs another --record");
   app.add_option("--secret-file", a.secret_file,
                  "where to write the control secret (default: $XDG_RUNTIME_DIR/wavebroker/port-PORT.secret, "
                  "else ~/.wavebroker/port-PORT.secret)");

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "common/input_error.hpp"
+#include "protocol/codec.hpp"
 #include "protocol/frame.hpp"
 #include "protocol/rules.hpp"
 
@@ -171,7 +172,8 @@ struct SessionRecord::Checks {
 };
 
 SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
-                             const protocol::Hello& hello, const nlohmann::json& source)
+                             const protocol::Hello& hello, const nlohmann::json& source,
+                             const std::string& resume_token, const nlohmann::json& resumed_from)
     : group_(file.createGroup(group_name(session_id))),
       n_gauge_(hello.scene.gauge_x.size()),
       n_two_way_(hello.scene.two_way_x.size()),
@@ -187,6 +189,17 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
   string_attribute(group_, "client_name", hello.client_name);
   string_attribute(group_, "source", source.dump());
   string_attribute(group_, "started", utc_now());
+  string_attribute(group_, "resume_token", resume_token);
+  if (!resumed_from.is_null()) string_attribute(group_, "resumed_from", resumed_from.dump());
+  {  // a dataset, not an attribute: a hello may be larger than an attribute's 64 kB
+    protocol::Hello plain = hello;
+    plain.resume.reset();
+    const protocol::Bytes text = protocol::encode(plain);
+    H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+    H5::DataSet ds = group_.createDataSet("hello", type, H5::DataSpace(H5S_SCALAR));
+    ds.write(std::string(text.begin(), text.end()), type);
+    units(ds, "");
+  }
   const auto& s = hello.scene;
   nlohmann::json scene = {{"g", s.g}, {"depth", s.depth}, {"dp", s.dp},
                           {"dt_coupling", s.dt_coupling}, {"t_start", s.t_start},
@@ -217,6 +230,15 @@ SessionRecord::SessionRecord(H5::H5File& file, std::uint64_t session_id,
 }
 
 SessionRecord::~SessionRecord() = default;
+
+void SessionRecord::add_swap(std::uint64_t step, double t, const nlohmann::json& body) {
+  char prefix[40];
+  std::snprintf(prefix, sizeof prefix, "t=%.9g ", t);
+  nlohmann::json kept = body;
+  kept.erase("auth");  // the secret stays out of the record
+  pending_events_.push_back(prefix + std::string("swap_source before step ") + std::to_string(step) +
+                            ": " + kept.dump());
+}
 
 std::size_t SessionRecord::row_bytes() const {
   // step (u64), flags (u32), t, dt, t_end, wall_time, eta_in, then the per-level rows.
@@ -341,12 +363,15 @@ Recorder::~Recorder() {
 }
 
 SessionRecord& Recorder::open_session(std::uint64_t session_id, const protocol::Hello& hello,
-                                      const nlohmann::json& source) {
+                                      const nlohmann::json& source, const std::string& resume_token,
+                                      const nlohmann::json& resumed_from) {
   auto record = h5("opening a session group", [&] {
-    return std::make_unique<SessionRecord>(*file_, session_id, hello, source);
+    return std::make_unique<SessionRecord>(*file_, session_id, hello, source, resume_token, resumed_from);
   });
   auto& ref = *record;
   sessions_[session_id] = std::move(record);
+  // On disk at once: a broker killed before the next flush still knows the session (--resume).
+  h5("flushing a new session group", [&] { file_->flush(H5F_SCOPE_GLOBAL); });
   return ref;
 }
 

@@ -1,12 +1,15 @@
 #pragma once
 // HDF5 record of everything a session exchanges, one group per session:
 //
-//   /session_000001            attributes: client_name, scene (JSON), source (JSON), started
+//   /session_000001            attributes: client_name, scene (JSON), source (JSON), started,
+//                              resume_token, resumed_from (JSON: record, session; after --resume)
+//     hello                     the hello as the broker read it (JSON text; what --resume rebuilds)
 //     inlet_z, outlet_z, gauge_x, two_way_x         fixed 1-D [m]; gauge_x has the attribute
 //                                                   names (WG_in, WG_out, G1, ...)
 //     step [u64], t, dt, t_end [s], flags [u32], wall_time [s since session start]   N rows
 //     eta_gauge, eta_two_way, eta_target [m], u_in, u_out [m/s], eta_in [m]          N x n rows
-//     events                                        variable-length strings ("t=1.2 swap ...")
+//     events                                        variable-length strings ("t=1.2 swap ..."); a
+//                                                   swap is "swap_source before step N: {body}"
 //     du_in, du_out [m/s]                           N rows, only with active absorption: the
 //                                                   correction added to every u_in / u_out level
 //     checks/   attributes: window [s], h [m]       one row per accuracy-check window (gauges only)
@@ -63,8 +66,10 @@ class RecordColumn {
 
 class SessionRecord {
  public:
+  /// `resumed_from`: null, or {"record": path, "session": id} of the session this one takes up.
   SessionRecord(H5::H5File& file, std::uint64_t session_id, const protocol::Hello& hello,
-                const nlohmann::json& source);
+                const nlohmann::json& source, const std::string& resume_token,
+                const nlohmann::json& resumed_from);
   ~SessionRecord();
 
   /// Adds the du_in/du_out columns and the attribute absorption_gain = G [1/s].
@@ -77,6 +82,8 @@ class SessionRecord {
                 double wall_time, double du_in = 0.0, double du_out = 0.0);
   void add_check(const CheckWindow& window);  ///< after open_checks
   void add_event(double t, const std::string& text);
+  /// A swap that takes effect before step `step`, its control body in full (--resume replays it).
+  void add_swap(std::uint64_t step, double t, const nlohmann::json& body);
   std::size_t pending_rows() const { return pending_rows_; }
   /// Bytes one add_step adds to the file's data (the budget's measure, PROTOCOL.md [L3]).
   std::size_t row_bytes() const;
@@ -110,7 +117,8 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   SessionRecord& open_session(std::uint64_t session_id, const protocol::Hello& hello,
-                              const nlohmann::json& source);
+                              const nlohmann::json& source, const std::string& resume_token = "",
+                              const nlohmann::json& resumed_from = nullptr);
   /// The open record of a session (precondition: open_session was called and not closed).
   SessionRecord& open_record(std::uint64_t session_id) { return *sessions_.at(session_id); }
   /// Writes what the session still buffers, flushes the file and forgets the session.

@@ -1,5 +1,9 @@
 #include "server/session.hpp"
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <chrono>
 
 #include "common/log.hpp"
@@ -24,6 +28,12 @@ void Session::start() {
   error_code ec;
   socket_.set_option(asio::ip::tcp::no_delay(true), ec);
   if (ec) logger("session")->warn("session {}: TCP_NODELAY not set: {}", id(), ec.message());
+  // A client whose host vanished is noticed within 10 + 3 x 5 s, whatever the idle timeout.
+  socket_.set_option(asio::socket_base::keep_alive(true), ec);
+  const int idle = 10, interval = 5, count = 3;
+  ::setsockopt(socket_.native_handle(), IPPROTO_TCP, TCP_KEEPIDLE, &idle, sizeof idle);
+  ::setsockopt(socket_.native_handle(), IPPROTO_TCP, TCP_KEEPINTVL, &interval, sizeof interval);
+  ::setsockopt(socket_.native_handle(), IPPROTO_TCP, TCP_KEEPCNT, &count, sizeof count);
   connected_ = last_frame_ = std::chrono::steady_clock::now();
   arm_timer(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(limit())));

@@ -9,6 +9,7 @@
 #include "common/log.hpp"
 #include "protocol/rules.hpp"
 #include "server/active_absorption.hpp"
+#include "server/control_secret.hpp"
 #include "server/recorder.hpp"
 #include "server/session_logic.hpp"
 #include "server/two_way_coupling.hpp"
@@ -18,15 +19,6 @@ namespace {
 
 nlohmann::json refused(const std::string& command, const std::string& why) {
   return {{"command", command}, {"ok", false}, {"error", why}};
-}
-
-// Compares in time independent of where the strings differ.
-bool same_secret(const std::string& given, const std::string& secret) {
-  unsigned char diff = given.size() == secret.size() ? 0 : 1;
-  for (std::size_t i = 0; i < given.size(); ++i) {
-    diff |= static_cast<unsigned char>(given[i] ^ secret[i % std::max<std::size_t>(secret.size(), 1)]);
-  }
-  return diff == 0 && !secret.empty();
 }
 
 }  // namespace
@@ -92,6 +84,8 @@ ControlJob SessionLogic::local_control(const nlohmann::json& body) {
 }
 
 nlohmann::json SessionLogic::summary() const {
+  // Before its hello is answered a worker may be building this session: nothing else is read.
+  if (!ready()) return {{"session_id", id_}, {"client_name", hello_.client_name}, {"ready", false}};
   return {{"session_id", id_},
           {"client_name", hello_.client_name},
           {"ready", ready()},
@@ -150,7 +144,9 @@ ControlJob SessionLogic::swap_source(const nlohmann::json& body) {
 
 nlohmann::json SessionLogic::finish_swap(waves::WaveSourcePtr next, const nlohmann::json& body) {
   nlohmann::json reply = {{"command", "swap_source"}};
-  if (!ready()) return refused("swap_source", "session " + std::to_string(id_) + " closed meanwhile");
+  if (!ready() && !replaying_) {
+    return refused("swap_source", "session " + std::to_string(id_) + " closed meanwhile");
+  }
   try {
     const JsonFields f(body, "control");
     // Default: one period of the new source (of the old one if the new has none).
@@ -178,7 +174,14 @@ nlohmann::json SessionLogic::finish_swap(waves::WaveSourcePtr next, const nlohma
     reply["t_to"] = t_next_ + fade_time;
     reply["source"] = source_->describe();
     reply["warnings"] = advice.value("warnings", nlohmann::json::array());
-    if (record_) record_->add_event(t_next_, "swap_source: " + body.dump());
+    if (record_) {
+      record_->add_swap(next_step_, t_next_, body);
+      try {
+        config_.recorder->flush();  // on disk before the reply: --resume serves it again
+      } catch (const std::exception& e) {
+        logger("record")->error("session {}: flushing the swap to the record failed: {}", id_, e.what());
+      }
+    }
     logger("session")->info("session {}: swapping source over {} s from t = {} s", id_, fade_time,
                             t_next_);
   } catch (const InputError& e) {

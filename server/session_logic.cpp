@@ -11,6 +11,7 @@
 #include "server/accuracy_monitor.hpp"
 #include "server/active_absorption.hpp"
 #include "server/boundary_sampler.hpp"
+#include "server/control_secret.hpp"
 #include "server/recorder.hpp"
 #include "server/two_way_coupling.hpp"
 #include "wave_sources/source_factory.hpp"
@@ -138,9 +139,11 @@ Outcome SessionLogic::on_hello(protocol::ByteSpan payload) {
                                  "try again later");
   }
   slot_ = Slot::session;
+  token_ = new_control_secret().substr(0, 32);
   if (hello_.scene.two_way) {
     two_way_ = std::make_unique<TwoWayCoupling>(*hello_.scene.two_way, hello_.scene.two_way_x);
   }
+  if (hello_.resume) return resume_hello();
   // Built and brought to t_start on a worker (a stream-function solve, a replay's read and an
   // FNPF catch-up take long); nothing else touches this session until hello_ready.
   const bool given = !hello_.source.is_null();
@@ -182,9 +185,10 @@ Outcome SessionLogic::hello_ready(waves::WaveSourcePtr source) {
   } catch (const InputError& e) {
     return fail(ErrorCode::bad_source, e.what());
   }
-  if (config_.recorder) record_ = &config_.recorder->open_session(id_, hello_, w.source);
+  if (config_.recorder) record_ = &config_.recorder->open_session(id_, hello_, w.source, token_);
   eta_target_now_ = w.initial.eta_target;
   start_services();
+  open_service_records();
   state_ = State::ready;
   const protocol::Scene& s = hello_.scene;
   logger("session")->info("session {}: hello from {}: d = {} m, dp = {} m, dt_c = {} s, {} inlet / "
@@ -202,6 +206,7 @@ protocol::Welcome SessionLogic::welcome() {
   w.broker = config_.broker_name;
   w.source = described_with_advice(*source_, id_);
   w.period = source_->period();
+  w.resume_token = token_;
   bool clamped = false;
   w.initial = sample_boundaries(*source_, hello_.scene, t_next_, clamped);
   require_finite_source(w.initial);
@@ -220,6 +225,10 @@ void SessionLogic::advance_source(double t) {
 
 Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   const protocol::StepRequest req = protocol::decode_step_request(payload);
+  return {{protocol::frame(serve_step(req))}, After::keep_open};
+}
+
+protocol::StepReply SessionLogic::serve_step(const protocol::StepRequest& req) {
   protocol::check_step(req, {next_step_, t_next_, dt_last_, two_way_ != nullptr},
                        hello_.scene);
   const double t_end = req.t + req.dt;
@@ -255,7 +264,7 @@ Outcome SessionLogic::on_step(protocol::ByteSpan payload) {
   ++next_step_;
   t_next_ = t_end;
   dt_last_ = req.dt;
-  return {{protocol::frame(reply)}, After::keep_open};
+  return reply;
 }
 
 Outcome SessionLogic::on_bye(protocol::ByteSpan payload) {

@@ -31,6 +31,7 @@ class SessionRecord;
 class ActiveAbsorption;
 class AccuracyMonitor;
 class TwoWayCoupling;
+struct ResumableSession;
 
 struct Outcome;
 /// Work that must not hold the broker's I/O thread (building a source: a stream-function solve,
@@ -67,6 +68,10 @@ struct SessionConfig {
   /// session must carry it as "auth". Empty: no such control is accepted.
   std::string control_secret;
   waves::SourcePolicy policy{{false, {}, {}}, 600.0};  ///< files and catch-up a client may ask for
+  /// A session of the record the broker was started with (--resume) that a hello may take up;
+  /// null when there is none (or it is taken). take_resumable marks it taken (false: it was).
+  std::function<const ResumableSession*(std::uint64_t id)> find_resumable;
+  std::function<bool(std::uint64_t id)> take_resumable;
   bool defer_work = false;  ///< true: heavy work comes back as Outcome::work (the broker runs it
                             ///< on a worker); false: it runs inline (tests, embedded uses)
   double check_window = 0.0;     ///< [s] accuracy-check window; 0: the source's period (else 1 s)
@@ -127,6 +132,10 @@ class SessionLogic {
   Outcome fail(protocol::ErrorCode code, const std::string& message);
   Outcome run_or_defer(Work work);
   Outcome hello_ready(waves::WaveSourcePtr source);
+  Outcome resume_hello();
+  Outcome resumed_ready(std::uint64_t from_step, const ResumableSession& old, double replay_seconds);
+  void replay(const struct SessionHistory& history);
+  protocol::StepReply serve_step(const protocol::StepRequest& req);
   bool authorized(const nlohmann::json& body) const;
   protocol::Welcome welcome();
   ControlJob swap_source(const nlohmann::json& body);
@@ -137,6 +146,7 @@ class SessionLogic {
   void stop_recording();
   // session_services.cpp
   void start_services();
+  void open_service_records();
   void start_checks();
   void report_checks();
   bool attach_two_way(waves::WaveSource& source);
@@ -146,6 +156,9 @@ class SessionLogic {
   SessionConfig config_;
   State state_ = State::awaiting_hello;
   Slot slot_ = Slot::pending;
+  std::string token_;              ///< welcome.resume_token
+  nlohmann::json resumed_from_;    ///< null, or {"record", "session"} this session takes up
+  bool replaying_ = false;         ///< serving recorded steps again: nothing logged per window
   protocol::Hello hello_;
   waves::WaveSourcePtr source_;
   waves::CrossFade* fade_ = nullptr;  ///< source_ while a swap is cross-faded

@@ -19,12 +19,17 @@ void SessionLogic::start_services() {
   const protocol::Scene& s = hello_.scene;
   if (s.absorption) {
     absorption_ = std::make_unique<ActiveAbsorption>(s.g, s.depth, s.outlet.x >= s.inlet.x ? +1 : -1);
-    if (record_) record_->open_absorption(absorption_->gain());
     logger("session")->info("session {}: active absorption (eqs. 15-16) at WG_in and WG_out, "
                             "G = sqrt(g/d) = {:.4g} 1/s, from the end of the source's ramp",
                             id_, absorption_->gain());
   }
   if (!s.gauge_x.empty()) start_checks();
+}
+
+void SessionLogic::open_service_records() {
+  if (!record_) return;
+  if (absorption_) record_->open_absorption(absorption_->gain());
+  if (checks_) record_->open_checks(checks_->window(), checks_->h());
 }
 
 void SessionLogic::start_checks() {
@@ -42,12 +47,12 @@ void SessionLogic::start_checks() {
   logger("session")->info("session {}: live checks every {:.4g} s, each gauge from the wave's "
                           "arrival: t = {} s",
                           id_, window, starts);
-  if (record_) record_->open_checks(window, checks_->h());
 }
 
 void SessionLogic::report_checks() {
   const CheckWindow& w = checks_->last();
   if (record_) record_->add_check(w);
+  if (replaying_) return;  // logged when it was first served
   for (const std::string& line : check_lines(w)) {
     const bool bad = line.find("FAIL") != std::string::npos;
     logger("checks")->log(bad ? spdlog::level::warn : spdlog::level::info, "session {}: {}", id_, line);

@@ -57,6 +57,12 @@ CLI::Option_group* add_options(CLI::App& app, Args& a) {
   app.add_option("--port", c.port, "broker port")->capture_default_str();
   app.add_option("--timeout", c.timeout, "seconds to wait for each broker reply")
       ->check(positive())->capture_default_str();
+  c.reconnect_for = 300.0;
+  app.add_option("--reconnect-for", c.reconnect_for,
+                 "seconds to wait for a lost broker to come back (restarted with --resume) and "
+                 "take the session up again; 0: stop at once")
+      ->check(CLI::Range(0.0, 86400.0))->capture_default_str();
+  c.on_reconnect = [](const std::string& what) { wavebroker::logger("client")->warn("{}", what); };
   app.add_option("--source", a.source_text,
                  "wave-source spec for the broker: JSON text or a file (FILE.json or @FILE.json; "
                  "default: the case's, else the broker's)");

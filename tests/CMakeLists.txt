@@ -46,8 +46,9 @@ wb_test(test_server server/test_session_logic.cpp server/test_recorder.cpp serve
 wb_test(test_client client/test_c_api.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 wb_test(test_hostile e2e/test_hostile.cpp)
+wb_test(test_resume e2e/test_resume.cpp)
 wb_test(test_e2e_long LONG e2e/test_coupled_flume.cpp)
-foreach(t test_e2e test_hostile test_e2e_long)
+foreach(t test_e2e test_hostile test_resume test_e2e_long)
   target_compile_definitions(${t} PRIVATE
     WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"
     SPH_CLIENT_EXE="$<TARGET_FILE:sph_client>"

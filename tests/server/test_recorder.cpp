@@ -95,7 +95,7 @@ TEST(Recorder, GaugeNamesAndUnitsAreRecorded) {
       {"step", "1"}, {"flags", "1"}, {"t", "s"}, {"dt", "s"}, {"t_end", "s"}, {"wall_time", "s"},
       {"eta_in", "m"}, {"eta_gauge", "m"}, {"eta_target", "m"}, {"eta_two_way", "m"},
       {"u_in", "m/s"}, {"u_out", "m/s"}, {"du_in", "m/s"}, {"du_out", "m/s"}, {"inlet_z", "m"},
-      {"outlet_z", "m"}, {"gauge_x", "m"}, {"two_way_x", "m"}, {"events", ""},
+      {"outlet_z", "m"}, {"gauge_x", "m"}, {"two_way_x", "m"}, {"events", ""}, {"hello", ""},
       {"checks/t_begin", "s"}, {"checks/t_end", "s"}, {"checks/reflection_in", "1"},
       {"checks/samples", "1"}, {"checks/non_finite", "1"}, {"checks/rms_error", "m"},
       {"checks/max_error", "m"}, {"checks/mean_error", "m"}, {"checks/rms_target", "m"},
