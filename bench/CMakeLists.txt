@@ -16,3 +16,7 @@ target_link_libraries(bench_fnpf PRIVATE wb_wave_sources)
 
 add_executable(bench_pair_loop pair_loop_bench.cpp)
 target_link_libraries(bench_pair_loop PRIVATE wb_sph)
+
+# The soak's session (bench/soak.py): a paced coupled session that resumes when the broker is lost.
+add_executable(soak_client soak_client.cpp)
+target_link_libraries(soak_client PRIVATE wavebroker::client)
