@@ -158,6 +158,13 @@ const protocol::StepReply& CouplingClient::step(std::span<const double> eta_gaug
   return reply_;
 }
 
+void CouplingClient::set_reconnect_for(double seconds) {
+  if (!(seconds >= 0.0 && seconds <= kMaxTimeout)) {
+    throw CouplingError("reconnect_for " + number_text(seconds) + " s: expected [0, " + number_text(kMaxTimeout) + "] s");
+  }
+  options_.reconnect_for = seconds;
+}
+
 void CouplingClient::exchange(const protocol::StepRequest& req) {
   send(protocol::frame(req));
   const Received r = receive();

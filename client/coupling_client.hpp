@@ -89,6 +89,8 @@ class CouplingClient {
   double time() const { return t_; }
   std::uint64_t next_step() const { return step_; }
   const protocol::Scene& scene() const { return scene_; }
+  /// ClientOptions::reconnect_for from now on, in [0, kMaxTimeout] (else CouplingError).
+  void set_reconnect_for(double seconds);
   /// How many times the session was taken up again after the broker was lost.
   int resumes() const { return resumes_; }
 

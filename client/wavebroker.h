@@ -105,6 +105,11 @@ int wb_step(wb_client* client, double eta_wg_in, double eta_wg_out, const double
 double wb_time(const wb_client* client);
 uint64_t wb_session_id(const wb_client* client);
 
+/* From now on a step that finds the broker gone waits up to `seconds` for it to come back (restarted
+ * with --resume), takes the session up again and goes on (PROTOCOL.md section 8, "Resuming");
+ * 0 (the default) fails at once. Returns -1 for NULL or seconds outside [0, 86400]. */
+int wb_set_reconnect(wb_client* client, double seconds);
+
 /* The text of the client's last failure ("" when none). */
 const char* wb_error(const wb_client* client);
 

@@ -183,6 +183,10 @@ uint64_t wb_session_id(const wb_client* client) {
 
 const char* wb_error(const wb_client* client) { return client ? client->error.c_str() : ""; }
 
+int wb_set_reconnect(wb_client* client, double seconds) {
+  return guarded(client, [&] { client->cpp->set_reconnect_for(seconds); });
+}
+
 int wb_bye(wb_client* client) {
   const int rc = guarded(client, [&] { client->cpp->bye(); });
   delete client;

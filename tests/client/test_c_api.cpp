@@ -95,6 +95,12 @@ TEST(CApi, ASessionGivesWhatTheCppClientGets) {
   }
   EXPECT_NE(v.flags & 4u, 0u);  // absorption corrected the last step
   EXPECT_NEAR(wb_time(c), 3.0, 1e-12);
+  // The reconnect window (its use: tests/e2e/test_resume.cpp through the C++ client).
+  EXPECT_EQ(wb_set_reconnect(nullptr, 10.0), -1);
+  EXPECT_EQ(wb_set_reconnect(c, -1.0), -1);
+  EXPECT_THAT(wb_error(c), ::testing::HasSubstr("reconnect_for -1 s"));
+  EXPECT_EQ(wb_set_reconnect(c, 1e6), -1);
+  EXPECT_EQ(wb_set_reconnect(c, 120.0), 0);
   EXPECT_EQ(wb_bye(c), 0);
   cpp.bye();
 }
