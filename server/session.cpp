@@ -240,6 +240,7 @@ void Session::close(const char* why) {
   closed_ = true;
   if (working_) {
     finish_after_work_ = why;  // the worker still reads this session's request: finish after it
+    logic_->close_record(why);
   } else {
     logic_->finish(why);
   }

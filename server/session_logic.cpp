@@ -323,14 +323,17 @@ void SessionLogic::finish(const std::string& why) {
   if (state_ == State::closed) return;
   state_ = State::closed;
   finish_services();
-  if (record_) {
-    record_ = nullptr;
-    try {
-      config_.recorder->open_record(id_).add_event(t_next_, "session closed: " + why);
-      config_.recorder->close_session(id_);
-    } catch (const std::exception& e) {
-      logger("record")->error("session {}: could not write its last records: {}", id_, e.what());
-    }
+  close_record(why);
+}
+
+void SessionLogic::close_record(const std::string& why) {
+  if (!record_) return;
+  record_ = nullptr;
+  try {
+    config_.recorder->open_record(id_).add_event(t_next_, "session closed: " + why);
+    config_.recorder->close_session(id_);
+  } catch (const std::exception& e) {
+    logger("record")->error("session {}: could not write its last records: {}", id_, e.what());
   }
 }
 

@@ -105,6 +105,9 @@ class SessionLogic {
   Outcome on_shutdown();
   /// The connection is gone (orderly or not); ends the record. Idempotent.
   void finish(const std::string& why);
+  /// Ends the record only (the connection closed while a worker still builds this session's
+  /// new source, which touches no record): the recorder may be gone before finish() comes.
+  void close_record(const std::string& why);
 
   /// status / swap_source applied to this session (for controls sent from another connection);
   /// returns the reply body, {"ok": false, "error": ...} if this session cannot take it, or the

@@ -405,6 +405,30 @@ TEST_F(Hostile, ASwapsCatchUpDoesNotStallOtherSessions) {
   good.expect_unharmed();
 }
 
+TEST_F(Hostile, AShutdownWhileASourceIsBuiltEndsCleanlyAndKeepsTheRecord) {
+  start();
+  client::CouplingClient c(client_options(60.0));
+  protocol::Scene late = testing_support::flume();
+  late.t_start = 15.0;
+  c.connect(late, testing_support::airy());
+  std::vector<double> g(2, 0.0);
+  for (int k = 0; k < 10; ++k) c.step(g);
+  std::thread swap([&] {
+    try {
+      c.control({{"command", "swap_source"}, {"source", fnpf_spec()}});  // seconds of catch-up
+    } catch (const client::CouplingError&) {
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  RawSocket s(port);
+  EXPECT_EQ(control(s, {{"command", "shutdown"}, {"auth", secret()}})["ok"], true);
+  EXPECT_EQ(wait_exit(broker), 0) << slurp(log.string());
+  broker = -1;
+  swap.join();
+  H5::H5File f(record.string(), H5F_ACC_RDONLY);
+  EXPECT_EQ(f.openDataSet("session_000001/step").getSpace().getSimpleExtentNpoints(), 10);
+}
+
 TEST_F(Hostile, ACatchUpBeyondTheOperatorsLimitIsRefused) {
   start();
   nlohmann::json spec = fnpf_spec();
