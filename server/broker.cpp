@@ -133,6 +133,7 @@ void Broker::accept() {
     cfg.control_secret = options_.control_secret;
     cfg.policy.files = {false, options_.data_dirs, options_.output_dir};
     cfg.policy.max_catch_up = options_.max_catch_up;
+    cfg.policy.max_model_nodes = options_.max_model_nodes;
     cfg.defer_work = true;
     cfg.find_resumable = [this](std::uint64_t old) -> const ResumableSession* {
       const auto it = resumable_.find(old);

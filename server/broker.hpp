@@ -40,6 +40,7 @@ struct BrokerOptions {
   std::vector<std::string> data_dirs;  ///< where clients' replay files are read (none: refused)
   std::string output_dir;              ///< where clients' record files are written (empty: refused)
   double max_catch_up = 600.0;        ///< [s] of simulated time a source may step in one request
+  std::size_t max_model_nodes = 50000;  ///< nodes of a client's FNPF grid (its steps hold the I/O thread)
   std::string control_secret;         ///< required "auth" of privileged controls (empty: none pass)
   std::uint64_t record_max_bytes = std::uint64_t{64} << 30;          ///< whole record [bytes]
   std::uint64_t session_record_max_bytes = std::uint64_t{16} << 30;  ///< one session's rows

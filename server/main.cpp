@@ -58,7 +58,7 @@ int serve(server::BrokerOptions opt, const std::string& source_text, const std::
           std::string secret_file) {
   if (!source_text.empty()) opt.default_source = server::json_argument(source_text, "--source");
   server::check_default_source(opt.default_source,
-                               {{false, opt.data_dirs, opt.output_dir}, opt.max_catch_up});
+                               {{false, opt.data_dirs, opt.output_dir}, opt.max_catch_up, opt.max_model_nodes});
   for (const auto& dir : opt.data_dirs) {
     if (!std::filesystem::is_directory(dir)) throw InputError("--data-dir: " + excerpt(dir, 256) + " is not a directory");
   }
@@ -199,6 +199,10 @@ void add_serve_options(CLI::App& app, ServeArgs& a) {
                  "seconds of simulated time one request may step a model (an fnpf source at a late "
                  "t_start or swapped in late); it runs off the I/O thread")
       ->check(wavebroker::cli::in_range(0.0, 86400.0))->capture_default_str();
+  app.add_option("--max-model-nodes", opt.max_model_nodes,
+                 "nodes (columns x levels) of a client's fnpf grid: each of its steps holds every "
+                 "session's step (12 ms a step at 18000 nodes, 116 ms at 100000)")
+      ->check(CLI::Range(std::size_t{100}, std::size_t{500000}))->capture_default_str();
   app.add_option("--max-control", opt.max_control, "control connections held at once (their own slots)")
       ->check(CLI::Range(1, 1000))->capture_default_str();
   app.add_option("--max-pending", opt.max_pending,

@@ -67,7 +67,7 @@ struct SessionConfig {
   /// The broker's control secret (PROTOCOL.md §8.1): a control that acts beyond the sender's own
   /// session must carry it as "auth". Empty: no such control is accepted.
   std::string control_secret;
-  waves::SourcePolicy policy{{false, {}, {}}, 600.0};  ///< files and catch-up a client may ask for
+  waves::SourcePolicy policy{{false, {}, {}}, 600.0, 50000};  ///< files and catch-up a client may ask for
   /// A session of the record the broker was started with (--resume) that a hello may take up;
   /// null when there is none (or it is taken). take_resumable marks it taken (false: it was).
   std::function<const ResumableSession*(std::uint64_t id)> find_resumable;

@@ -3,6 +3,7 @@
 // Unknown keys and impossible values throw InputError naming the key (path prefix "source").
 // Keys of every kind are documented in docs/wave_sources.md.
 
+#include <cstddef>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@ struct SourcePolicy {
   FileAccess files;
   double max_catch_up = 600.0;  ///< [s] of simulated time one advance_to may step a model; a
                                 ///< spec's own "max_catch_up" may only lower it
+  std::size_t max_model_nodes = 500000;  ///< nodes of an FNPF grid (its step cost grows with them)
 };
 
 /// `depth` and `g` come from the client's scene; a spec that gives "depth" must agree with it.

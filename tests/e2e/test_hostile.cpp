@@ -429,6 +429,20 @@ TEST_F(Hostile, AShutdownWhileASourceIsBuiltEndsCleanlyAndKeepsTheRecord) {
   EXPECT_EQ(f.openDataSet("session_000001/step").getSpace().getSimpleExtentNpoints(), 10);
 }
 
+TEST_F(Hostile, AModelTooLargeForTheBrokerIsRefused) {
+  start({"--max-model-nodes", "5000"});
+  GoodSession good(port);
+  nlohmann::json spec = fnpf_spec();  // 401 x 9 = 3609 nodes: served
+  client::CouplingClient c(client_options());
+  EXPECT_NO_THROW(c.connect(testing_support::flume(), spec));
+  c.bye();
+  spec["levels"] = 20;  // 8020 nodes: each step would hold every session longer than allowed
+  const auto e = hello_error(spec);
+  EXPECT_EQ(e.code, ErrorCode::bad_source);
+  EXPECT_THAT(e.message, HasSubstr("--max-model-nodes"));
+  good.expect_unharmed();
+}
+
 TEST_F(Hostile, ACatchUpBeyondTheOperatorsLimitIsRefused) {
   start();
   nlohmann::json spec = fnpf_spec();

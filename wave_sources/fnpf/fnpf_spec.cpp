@@ -262,6 +262,11 @@ WaveSourcePtr make_fnpf(const JsonFields& f, double depth, double g, const Sourc
   FnpfSettings s;
   s.g = g;
   const int order = read_grid(f, s.grid);
+  // Each of its steps runs where the broker serves every session: its size is the operator's.
+  if (static_cast<double>(s.grid.nx) * s.grid.nz > static_cast<double>(policy.max_model_nodes)) {
+    f.fail("levels", "the grid has " + std::to_string(s.grid.nx * s.grid.nz) + " nodes, more than the " +
+                         std::to_string(policy.max_model_nodes) + " this broker allows (its --max-model-nodes)");
+  }
   s.bathymetry = f.has("bathymetry")
                      ? make_bathymetry(f.object("bathymetry"), depth, f.path("bathymetry"))
                      : make_bathymetry({{"kind", "flat"}}, depth, f.path("bathymetry"));
