@@ -47,7 +47,7 @@ wb_test(test_client client/test_c_api.cpp)
 wb_test(test_e2e e2e/test_two_processes.cpp)
 wb_test(test_hostile e2e/test_hostile.cpp)
 wb_test(test_resume e2e/test_resume.cpp)
-wb_test(test_e2e_long LONG e2e/test_coupled_flume.cpp)
+wb_test(test_e2e_long LONG e2e/test_coupled_flume.cpp e2e/test_resume_flume.cpp)
 foreach(t test_e2e test_hostile test_resume test_e2e_long)
   target_compile_definitions(${t} PRIVATE
     WAVEBROKER_EXE="$<TARGET_FILE:wavebroker>"
