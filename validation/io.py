@@ -151,14 +151,18 @@ def broker_record(path) -> list[BrokerSession]:
     with h5py.File(path, "r") as f:
         for name in sorted(k for k in f if k.startswith("session_")):
             g = f[name]
-            data = {k: g[k][:] for k in g if isinstance(g[k], h5py.Dataset) and k != "events"}
+            # The per-step columns and fixed vectors; "events" and the hello's JSON text are text.
+            data = {k: g[k][:] for k in g
+                    if isinstance(g[k], h5py.Dataset) and k not in ("events", "hello")}
             checks, checks_attrs = {}, {}
             if "checks" in g:
                 checks = {k: g["checks"][k][:] for k in g["checks"]}
                 checks_attrs = {k: _plain(v) for k, v in g["checks"].attrs.items()}
             events = [_text(e) for e in g["events"][:]] if "events" in g else []
-            out.append(BrokerSession(name, {k: _plain(v) for k, v in g.attrs.items()}, data,
-                                     checks, checks_attrs, events))
+            attrs = {k: _plain(v) for k, v in g.attrs.items()}
+            if "hello" in g:
+                attrs["hello"] = _text(g["hello"][()])
+            out.append(BrokerSession(name, attrs, data, checks, checks_attrs, events))
     return out
 
 

@@ -64,6 +64,7 @@ def test_broker_record(tmp_path):
         g.create_dataset("gauge_x", data=[0.16, 3.84])
         g.create_dataset("t", data=[0.0, 0.01])
         g.create_dataset("events", data=[b"t=0.01 session closed: client said bye"])
+        g.create_dataset("hello", data=json.dumps({"client_name": "c"}))  # scalar text, as the broker writes it
         c = g.create_group("checks")
         c.attrs["window"] = 1.2
         c.create_dataset("k_d", data=[[1.0, 0.9]])
@@ -72,6 +73,7 @@ def test_broker_record(tmp_path):
     assert list(s.data["gauge_x"]) == [0.16, 3.84] and "events" not in s.data
     assert s.checks["k_d"][0, 1] == 0.9 and s.checks_attrs["window"] == 1.2
     assert s.events == ["t=0.01 session closed: client said bye"]
+    assert s.json_attr("hello")["client_name"] == "c" and "hello" not in s.data
 
 
 def test_client_log(tmp_path):
