@@ -2,9 +2,6 @@
 // broker is SIGKILLed mid-run and restarted with --resume; the client reconnects, takes its
 // session up again, and its gauges are those of an uninterrupted run, byte for byte.
 
-#include <fcntl.h>
-#include <spawn.h>
-
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -24,20 +21,6 @@ constexpr const char* kCase = R"({"name": "flume_resume", "dp": 0.025,
                "absorption": true},
   "output": {"gauges_every": 0.02, "diagnostics_every": 0.1, "progress_every": 0}})";
 
-pid_t spawn_logged(const std::vector<std::string>& args, const std::string& log) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
-
 TEST_F(Resume, AFlumeRunSurvivesItsBrokerAndKeepsTheGaugesOfAnUninterruptedRun) {
   const std::string case_path = (dir / "flume.json").string();
   std::ofstream(case_path) << kCase;
@@ -53,7 +36,7 @@ TEST_F(Resume, AFlumeRunSurvivesItsBrokerAndKeepsTheGaugesOfAnUninterruptedRun) 
 
   port = 0;
   start("b0.h5");
-  const pid_t client = spawn_logged(client_args("b"), (dir / "b.log").string());
+  const pid_t client = spawn_to_file(client_args("b"), (dir / "b.log").string(), true);
   std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * uninterrupted));  // mid-run
   kill_broker();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the client finds it gone

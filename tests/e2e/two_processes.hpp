@@ -44,7 +44,8 @@ inline int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-inline int run_to_file(const std::vector<std::string>& args, const std::string& out, bool with_stderr) {
+/// Starts the program with stdout (and, with_stderr, stderr too) written to `out`.
+inline pid_t spawn_to_file(const std::vector<std::string>& args, const std::string& out, bool with_stderr) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -55,7 +56,11 @@ inline int run_to_file(const std::vector<std::string>& args, const std::string& 
   pid_t pid = -1;
   EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
-  return wait_exit(pid);
+  return pid;
+}
+
+inline int run_to_file(const std::vector<std::string>& args, const std::string& out, bool with_stderr) {
+  return wait_exit(spawn_to_file(args, out, with_stderr));
 }
 
 inline std::string slurp(const std::string& path) {

@@ -57,12 +57,7 @@ class SessionLogicTest : public ::testing::Test {
     return protocol::decode_step_reply(r.payload);
   }
   void expect_error(const Outcome& o, ErrorCode code, const char* text) {
-    const Reply r = only_frame(o);
-    ASSERT_EQ(r.type, MessageType::error);
-    const auto e = protocol::decode_error(r.payload);
-    EXPECT_EQ(e.code, code) << e.message;
-    EXPECT_THAT(e.message, HasSubstr(text));
-    EXPECT_EQ(o.after, After::close);
+    expect_error_frame(o, code, text);
     EXPECT_TRUE(logic.closed());
   }
 };
