@@ -436,6 +436,29 @@ TEST_F(Hostile, AModelTooLargeForTheBrokerIsRefused) {
   good.expect_unharmed();
 }
 
+TEST_F(Hostile, TheLargestModelAllowedDelaysOthersByOneOfItsStepsAtMost) {
+  start();  // --max-model-nodes 50000 by default
+  GoodSession good(port);
+  nlohmann::json spec = fnpf_spec();
+  spec.erase("dx");
+  spec["nx"] = 5555;  // x 9 levels = 49995 nodes
+  spec["length"] = 277.7;
+  spec["absorption"] = {{"x_begin", 270.0}, {"x_end", 277.7}};
+  client::CouplingClient c(client_options(120.0));
+  c.connect(testing_support::flume(), spec);
+  std::vector<double> g(2, 0.0);
+  good.take_worst();
+  const auto t0 = Clock::now();
+  for (int k = 0; k < 20; ++k) c.step(g);
+  const double per_step = std::chrono::duration<double>(Clock::now() - t0).count() / 20.0;
+  const double worst = good.take_worst();
+  std::cout << "a 49995-node FNPF session steps in " << per_step * 1e3 << " ms; the good session's "
+            << "slowest reply meanwhile " << worst * 1e3 << " ms\n";
+  EXPECT_LT(worst, 2.0 * per_step + 0.05);  // it waits for at most one of those steps
+  c.bye();
+  good.expect_unharmed();
+}
+
 TEST_F(Hostile, ACatchUpBeyondTheOperatorsLimitIsRefused) {
   start();
   nlohmann::json spec = fnpf_spec();
