@@ -16,6 +16,7 @@ import argparse
 import json
 import os
 import random
+import shutil
 import signal
 import socket
 import struct
@@ -28,6 +29,10 @@ import h5py
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build"
+
+
+def git(*args):
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True).stdout.strip()
 
 
 def rss_kib(pid):
@@ -58,6 +63,11 @@ class Soak:
         self.faults = {}
         self.finished = []  # client summaries
         self.t0 = time.monotonic()
+        # The programs and the commit as they are now: a rebuild during the run changes neither.
+        self.commit = git("rev-parse", "--short", "HEAD")
+        self.dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+        for exe in ("server/wavebroker", "bench/soak_client"):
+            shutil.copy2(BUILD / exe, self.work / Path(exe).name)
 
     def log(self, text):
         print(f"[{time.monotonic() - self.t0:7.1f} s] {text}", flush=True)
@@ -66,7 +76,7 @@ class Soak:
         record = self.work / f"r{len(self.records)}.h5"
         port_file = self.work / "port"
         port_file.unlink(missing_ok=True)
-        args = [str(BUILD / "server/wavebroker"), "--port", str(self.port), "--port-file", str(port_file),
+        args = [str(self.work / "wavebroker"), "--port", str(self.port), "--port-file", str(port_file),
                 "--record", str(record), "--idle-timeout", str(self.a.idle_timeout), "--log-level", "warn",
                 "--secret-file", str(self.work / "secret")]
         if self.records:
@@ -85,7 +95,7 @@ class Soak:
         self.seed += 1
         out = open(self.work / f"client{self.seed}.json", "w")
         self.clients[slot] = (subprocess.Popen(
-            [str(BUILD / "bench/soak_client"), "--port", str(self.port), "--rate", str(self.a.rate),
+            [str(self.work / "soak_client"), "--port", str(self.port), "--rate", str(self.a.rate),
              "--seed", str(self.seed), "--reconnect-for", "60"], stdout=out, stderr=subprocess.DEVNULL), self.seed)
 
     def reap(self):
@@ -189,10 +199,7 @@ class Soak:
                 "unreadable": unreadable, "steps": sum(len(v["steps"]) for v in groups.values())}
 
     def report(self, checks, out):
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
-                                text=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
-                               capture_output=True, text=True).stdout.strip()
+        commit, dirty = self.commit, self.dirty
         lines = [f"# Soak: {self.a.sessions} sessions, {self.a.minutes} min, random faults",
                  "",
                  f"Made at commit `{commit}`{' (with uncommitted changes)' if dirty else ''} by "

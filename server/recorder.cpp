@@ -91,7 +91,13 @@ RecordColumn<T>::RecordColumn(H5::Group& group, const std::string& name, std::si
   const hsize_t chunk[2] = {std::clamp<hsize_t>(kChunkValues / row_values_, 1, kChunkRows), width};
   H5::DSetCreatPropList props;
   props.setChunk(rank, chunk);
-  dataset_ = group.createDataSet(name, h5_type<T>(), H5::DataSpace(rank, dims, max_dims), props);
+  // Rows are only appended: a cache of two chunks is all a column needs. HDF5's default (1 MiB
+  // for every dataset) kept the written chunks, so a broker's memory grew with what it recorded,
+  // up to 1 MiB a column: 16 sessions grew it by 50 MiB in 10 minutes (docs/results/soak.md).
+  const std::size_t chunk_bytes = sizeof(T) * chunk[0] * row_values_;
+  H5::DSetAccPropList access;
+  access.setChunkCache(11, 2 * chunk_bytes, 1.0);
+  dataset_ = group.createDataSet(name, h5_type<T>(), H5::DataSpace(rank, dims, max_dims), props, access);
   units(dataset_, unit);
 }
 
